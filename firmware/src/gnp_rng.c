@@ -1,0 +1,32 @@
+/* gnp_rng.c - xorshift32 seeding and unbiased bounded draws (see gnp_rng.h). */
+#include "gnp/gnp_rng.h"
+
+void gnp_rng_seed(gnp_rng_t *rng, uint32_t seed)
+{
+    /* murmur3 fmix32: a bijection, so distinct seeds give distinct states. */
+    uint32_t h = seed;
+    h ^= h >> 16;
+    h *= 0x85ebca6bu;
+    h ^= h >> 13;
+    h *= 0xc2b2ae35u;
+    h ^= h >> 16;
+    /* fmix32(0) = 0, the one state xorshift cannot leave. */
+    rng->state = h != 0u ? h : 0x6d2b79f5u;
+}
+
+uint32_t gnp_rng_below(gnp_rng_t *rng, uint32_t n)
+{
+    uint64_t m = (uint64_t)gnp_rng_next(rng) * n;
+    uint32_t low = (uint32_t)m;
+    if (low < n) {
+        /* 2^32 mod n: products whose low word is below it are the surplus. */
+        uint32_t threshold = (0u - n) % n;
+        unsigned redraws = 0;
+        while (low < threshold && redraws < GNP_RNG_MAX_REDRAWS) {
+            m = (uint64_t)gnp_rng_next(rng) * n;
+            low = (uint32_t)m;
+            redraws++;
+        }
+    }
+    return (uint32_t)(m >> 32);
+}

@@ -1,0 +1,68 @@
+/* test_reward.c - eq. (7) in fixed point: correctly rounded for all speeds. */
+#include "gnp_test_util.h"
+
+#include <math.h>
+
+#include "gnp/gnp_reward.h"
+
+static const uint16_t near_wall[GNP_SENSORS] = {0, 0, 0, 0, 0, 300, 50, 0};
+
+static double ref_reward(int vr, int vl)
+{
+    return (vr + vl) / 20.0 * (1.0 - sqrt(fabs((double)(vr - vl)) / 20.0));
+}
+
+static void test_every_speed_pair_is_correctly_rounded(void **state)
+{
+    int vr, vl;
+    (void)state;
+    for (vr = -10; vr <= 10; vr++) {
+        for (vl = -10; vl <= 10; vl++) {
+            double ref = ref_reward(vr, vl) * 4096.0;
+            int got = gnp_reward_q12(near_wall, vr, vl);
+            /* the nearest Q3.12 value: |got - ref| <= 0.5 LSB */
+            assert_true(fabs(got - ref) <= 0.5);
+        }
+    }
+}
+
+static void test_known_values(void **state)
+{
+    (void)state;
+    assert_int_equal(gnp_reward_q12(near_wall, 10, 10), 4096); /* straight, full speed: 1 */
+    assert_int_equal(gnp_reward_q12(near_wall, -10, -10), -4096);
+    assert_int_equal(gnp_reward_q12(near_wall, 10, -10), 0); /* turning in place */
+    assert_int_equal(gnp_reward_q12(near_wall, 5, 5), 2048);
+    assert_int_equal(gnp_reward_q12(near_wall, 0, 0), 0);
+    /* out-of-range speeds clamp to 10 */
+    assert_int_equal(gnp_reward_q12(near_wall, 50, 10), 4096);
+}
+
+static void test_condition_c(void **state)
+{
+    uint16_t s[GNP_SENSORS] = {0};
+    (void)state;
+    assert_false(gnp_reward_near_wall(s)); /* nothing above 100 */
+    s[3] = 100;
+    assert_false(gnp_reward_near_wall(s)); /* "more than 100" is strict */
+    s[3] = 101;
+    assert_true(gnp_reward_near_wall(s));
+    s[0] = 999;
+    assert_true(gnp_reward_near_wall(s));
+    s[0] = 1000; /* "less than 1000" for every sensor */
+    assert_false(gnp_reward_near_wall(s));
+    assert_int_equal(gnp_reward_q12(s, 10, 10), 0);
+    s[0] = 0;
+    s[7] = 1023;
+    assert_false(gnp_reward_near_wall(s));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_every_speed_pair_is_correctly_rounded),
+        cmocka_unit_test(test_known_values),
+        cmocka_unit_test(test_condition_c),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,120 @@
+/* test_rng.c - the core's xorshift32: known answers, seeding, bounded draws. */
+#include "gnp_test_util.h"
+
+#include "gnp/gnp_rng.h"
+
+static void test_known_answers(void **state)
+{
+    /* Marsaglia's xorshift32 (13, 17, 5) from state 1; the published
+     * sequence starts 270369, 67634689, 2647435461. */
+    static const uint32_t expect[] = {270369u, 67634689u, 2647435461u, 307599695u, 2398689233u};
+    gnp_rng_t r = {1u};
+    size_t k;
+    (void)state;
+    for (k = 0; k < sizeof expect / sizeof expect[0]; k++) {
+        assert_int_equal(gnp_rng_next(&r), expect[k]);
+    }
+}
+
+static void test_seed_scrambles(void **state)
+{
+    /* fmix32(42) = 0x087fcd5c (computed independently in Python), then the
+     * first outputs from that state. */
+    static const uint32_t expect[] = {3411182454u, 4240298984u, 2665406856u};
+    gnp_rng_t r;
+    size_t k;
+    (void)state;
+    gnp_rng_seed(&r, 42u);
+    assert_int_equal(r.state, 0x087fcd5cu);
+    for (k = 0; k < 3; k++) {
+        assert_int_equal(gnp_rng_next(&r), expect[k]);
+    }
+    gnp_rng_seed(&r, 0u); /* fmix32(0) = 0 must not become a dead state */
+    assert_int_not_equal(r.state, 0u);
+    assert_int_not_equal(gnp_rng_next(&r), 0u);
+}
+
+static void test_u15_range_and_mean(void **state)
+{
+    gnp_rng_t r;
+    double sum = 0;
+    int k;
+    uint16_t lo = 0xffff, hi = 0;
+    (void)state;
+    gnp_rng_seed(&r, 5u);
+    for (k = 0; k < 200000; k++) {
+        uint16_t u = gnp_rng_u15(&r);
+        lo = u < lo ? u : lo;
+        hi = u > hi ? u : hi;
+        sum += u;
+    }
+    assert_true(hi <= 32767);
+    assert_true(lo < 10 && hi > 32757);
+    /* mean 16383.5, sd of the mean 9459 / sqrt(2e5) = 21: allow 5 sd. */
+    assert_true(sum / 200000.0 > 16383.5 - 106 && sum / 200000.0 < 16383.5 + 106);
+}
+
+static void test_below_is_uniform(void **state)
+{
+    /* Chi-square over n = 2, 3, 7 buckets; 99.9 % critical values. */
+    static const uint32_t ns[] = {2, 3, 7};
+    static const double crit[] = {10.83, 13.82, 22.46};
+    gnp_rng_t r;
+    size_t t;
+    (void)state;
+    gnp_rng_seed(&r, 99u);
+    for (t = 0; t < 3; t++) {
+        unsigned count[7] = {0};
+        const int draws = 70000;
+        double chi = 0, expect = (double)draws / ns[t];
+        int k;
+        uint32_t b;
+        for (k = 0; k < draws; k++) {
+            uint32_t v = gnp_rng_below(&r, ns[t]);
+            assert_true(v < ns[t]);
+            count[v]++;
+        }
+        for (b = 0; b < ns[t]; b++) {
+            chi += (count[b] - expect) * (count[b] - expect) / expect;
+        }
+        assert_true(chi < crit[t]);
+    }
+    assert_int_equal(gnp_rng_below(&r, 1u), 0u);
+}
+
+static void test_below_rejects_the_surplus(void **state)
+{
+    /* With n = 3 * 2^30, a draw x maps to (x * n) >> 32; the low words below
+     * 2^32 mod n = 2^30 are the biased ones and must be redrawn.  Find a state
+     * whose next output lands there and check the result is a redraw. */
+    gnp_rng_t r, probe;
+    uint32_t n = 3u << 30, s;
+    (void)state;
+    for (s = 1; s < 100000u; s++) {
+        uint64_t m;
+        probe.state = s;
+        m = (uint64_t)gnp_rng_next(&probe) * n;
+        if ((uint32_t)m < (1u << 30)) {
+            uint64_t m2;
+            r.state = s;
+            m2 = (uint64_t)gnp_rng_next(&probe) * n; /* the redraw */
+            if ((uint32_t)m2 >= (1u << 30)) {
+                assert_int_equal(gnp_rng_below(&r, n), (uint32_t)(m2 >> 32));
+                return;
+            }
+        }
+    }
+    fail_msg("no probe state found");
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_known_answers),
+        cmocka_unit_test(test_seed_scrambles),
+        cmocka_unit_test(test_u15_range_and_mean),
+        cmocka_unit_test(test_below_is_uniform),
+        cmocka_unit_test(test_below_rejects_the_surplus),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
