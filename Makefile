@@ -51,8 +51,10 @@ ARM_CFLAGS  := $(STRICT) -mcpu=cortex-m0plus -mthumb -Os -ffunction-sections \
 # The small-limits build shakes out edge cases of the capacities.
 SMALL_DEFS  := -DGNP_MAX_NODES=6 -DGNP_SUBNODES=3 -DGNP_CONNECTIONS=1
 
+# $$(VAR) in prerequisites: lists that later sections extend.
+.SECONDEXPANSION:
 .PHONY: all help deps test unit-test firmware-lib check-nomalloc sizes clean
-all: firmware-lib
+all: firmware-lib gnp
 
 help:
 	@echo "make deps           install the Debian packages the project needs"
@@ -130,13 +132,19 @@ check-nomalloc: $(B)/host/libgnp.a $(B)/arm/libgnp.a
 	@echo "check-nomalloc: ok (no heap, stdio, floating point or mutable globals in the core)"
 
 # ---- tests --------------------------------------------------------------------
+#
+# Every area appends to these: TEST_BINS (cmocka binaries, built by `make
+# test`), TEST_SCRIPTS (shell checks, run after them; they see B in their
+# environment) and TEST_PREREQS (anything else the scripts need built).
+# tests/run.sh counts them all into the final "N passed, N failed".
 
 CMOCKA_LIBS := -lcmocka
-UNIT_TESTS  := fixed rng fuzzy reward sarsa genome agent
-UNIT_BINS   := $(UNIT_TESTS:%=$(B)/test/tests/test_%)
-# The small-limits build runs the tests that do not assume the paper's sizes.
-SMALL_TESTS := fixed rng fuzzy reward sarsa genome agent
-SMALL_BINS  := $(SMALL_TESTS:%=$(B)/small/tests/test_%)
+CORE_TESTS  := fixed rng fuzzy reward sarsa genome agent
+TEST_BINS   := $(CORE_TESTS:%=$(B)/test/tests/test_%)
+# The small-limits build runs the core's tests again with other capacities.
+TEST_BINS   += $(CORE_TESTS:%=$(B)/small/tests/test_%)
+TEST_SCRIPTS := tests/test_check_nomalloc.sh
+TEST_PREREQS := $(B)/arm/libgnp.a
 
 $(B)/test/tests/test_%: $(B)/test/tests/test_%.o $(B)/test/tests/gnp_test_util.o $(B)/test/libgnp.a
 	$(call msg,LINK,$@)
@@ -147,14 +155,62 @@ $(B)/small/tests/test_%: $(B)/small/tests/test_%.o $(B)/small/tests/gnp_test_uti
 
 # Test files are not held to the core's strict prototype rules (cmocka's
 # test functions are static; its headers need stdarg/setjmp first).
-$(B)/test/tests/%.o: TEST_CFLAGS += -Itests -Wno-missing-prototypes
+$(B)/test/tests/%.o: TEST_CFLAGS += -Itests -Ihost_sim -Wno-missing-prototypes
 $(B)/small/tests/%.o: TEST_CFLAGS += -Itests -Wno-missing-prototypes
 
-unit-test: $(UNIT_BINS) $(SMALL_BINS)
+unit-test: $(TEST_BINS) $(TEST_PREREQS)
 
 test: deps
 	@$(MAKE) --no-print-directory unit-test check-nomalloc sizes
-	@tests/run.sh $(UNIT_BINS) $(SMALL_BINS) tests/test_check_nomalloc.sh
+	@B=$(B) tests/run.sh $(TEST_BINS) $(TEST_SCRIPTS)
+
+# ---- host_sim: shared rules -----------------------------------------------------
+#
+# Host code (simulator, trainer, CLI) is C11 plus one C++ bridge to Box2D.
+# It is built twice like the core: $(B)/host (optimised, for the programs)
+# and $(B)/test (sanitizers, for the tests).  Each area below appends its
+# sources to HOST_SRCS (C) or HOST_CXX_SRCS (C++) and its libraries to
+# HOST_LIBS; the gnp program links them all with the core.
+
+HOST_WARN   := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Werror
+HOST_SIM_CFLAGS := -std=c11 -D_POSIX_C_SOURCE=200809L $(HOST_WARN) -pthread $(FW_INC) -Ihost_sim
+CXXFLAGS_HOST   := -std=c++17 -Wall -Wextra -Wshadow -Werror $(HOST_FP) -Ihost_sim $(FW_INC)
+$(B)/host/host_sim/%.o: HOST_CFLAGS := $(HOST_SIM_CFLAGS) -O2 -g $(HOST_FP)
+$(B)/test/host_sim/%.o: TEST_CFLAGS := $(HOST_SIM_CFLAGS) -O1 -g $(HOST_FP) $(SAN)
+
+$(B)/host/%.o: %.cpp
+	@mkdir -p $(@D)
+	$(call msg,CXX,$<)
+	$(Q)$(CXX) $(CXXFLAGS_HOST) -O2 -g $(DEPFLAGS) -c $< -o $@
+$(B)/test/%.o: %.cpp
+	@mkdir -p $(@D)
+	$(call msg,CXX-test,$<)
+	$(Q)$(CXX) $(CXXFLAGS_HOST) -O1 -g $(SAN) $(DEPFLAGS) -c $< -o $@
+
+HOST_SRCS     :=
+HOST_CXX_SRCS :=
+HOST_LIBS     := -lm -pthread
+
+# ---- host_sim: simulator (host_sim/sim) -----------------------------------------
+
+# ---- host_sim: genome files and export (host_sim/io) --------------------------
+
+# ---- host_sim: trainer (host_sim/ga) ----------------------------------------------
+
+# ---- the gnp program (host_sim/cli) -----------------------------------------------
+
+HOST_SRCS += host_sim/cli/gnp_main.c
+GNP := $(B)/gnp
+
+HOST_OBJS = $(HOST_SRCS:%.c=$(B)/host/%.o) $(HOST_CXX_SRCS:%.cpp=$(B)/host/%.o)
+$(GNP): $$(HOST_OBJS) $(B)/host/libgnp.a
+	$(call msg,LINK,$@)
+	$(Q)$(CXX) $^ $(HOST_LIBS) -o $@
+
+gnp: $(GNP)
+.PHONY: gnp
+
+# ---- firmware images and emulation (firmware/port) --------------------------------
 
 # ---- reports ------------------------------------------------------------------
 

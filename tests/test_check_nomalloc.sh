@@ -15,5 +15,5 @@ fi
 for name in malloc puts __aeabi_f2uiz forbidden_counter forbidden_scale; do
     grep -q "$name" "$dir/err" || fail "did not name $name"
 done
-tests/check_nomalloc.sh arm-none-eabi-nm build/arm/libgnp.a || fail "rejected the core"
+tests/check_nomalloc.sh arm-none-eabi-nm "${B:-build}/arm/libgnp.a" || fail "rejected the core"
 echo "test_check_nomalloc: ok"

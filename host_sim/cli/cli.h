@@ -1,0 +1,31 @@
+/*
+ * cli.h - the subcommands of the gnp program, one file each
+ * (host_sim/cli/cmd_<name>.c), dispatched by gnp_main.c.
+ *
+ * Conventions every subcommand follows:
+ *   - argv[0] is the subcommand's name; options are parsed with getopt_long;
+ *     --help prints usage on stdout and returns 0.
+ *   - exit status: 0 success, 1 the work failed (I/O error, ...),
+ *     2 bad input (flags, config, genome, arena): a message on stderr that
+ *     names the file / field / flag, and nothing is overwritten.
+ *   - progress goes to stderr, only when stderr is a terminal.
+ */
+#ifndef GNP_CLI_H
+#define GNP_CLI_H
+
+#define CLI_OK 0
+#define CLI_FAILED 1
+#define CLI_BAD_INPUT 2
+
+typedef int (*cli_command_fn)(int argc, char **argv);
+
+typedef struct {
+    const char *name;
+    cli_command_fn run;
+    const char *summary; /* one line for `gnp --help` */
+} cli_command_t;
+
+/* Subcommands (each defined in cmd_<name>.c). */
+int cmd_version(int argc, char **argv);
+
+#endif /* GNP_CLI_H */

@@ -1,0 +1,47 @@
+/* gnp_main.c - the gnp program: dispatches to its subcommands (see cli.h). */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli/cli.h"
+#include "gnp/gnp_config.h"
+#include "gnp/gnp_genome.h"
+
+int cmd_version(int argc, char **argv)
+{
+    (void)argc;
+    (void)argv;
+    printf("gnp (GNP-TSRL) genome format %d, %d nodes max, m=%d, w=%d\n", GNP_GENOME_FORMAT_VERSION,
+           GNP_MAX_NODES, GNP_SUBNODES, GNP_CONNECTIONS);
+    return CLI_OK;
+}
+
+/* Each subcommand adds its line here. */
+static const cli_command_t commands[] = {
+    {"version", cmd_version, "print the build's genome format and capacities"},
+};
+
+static void usage(FILE *out)
+{
+    size_t k;
+    fprintf(out, "usage: gnp <command> [options]   (gnp <command> --help for its options)\n\n");
+    for (k = 0; k < sizeof commands / sizeof commands[0]; k++) {
+        fprintf(out, "  %-10s %s\n", commands[k].name, commands[k].summary);
+    }
+}
+
+int main(int argc, char **argv)
+{
+    size_t k;
+    if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
+        usage(argc < 2 ? stderr : stdout);
+        return argc < 2 ? CLI_BAD_INPUT : CLI_OK;
+    }
+    for (k = 0; k < sizeof commands / sizeof commands[0]; k++) {
+        if (strcmp(argv[1], commands[k].name) == 0) {
+            return commands[k].run(argc - 1, argv + 1);
+        }
+    }
+    fprintf(stderr, "gnp: unknown command '%s'\n", argv[1]);
+    usage(stderr);
+    return CLI_BAD_INPUT;
+}
