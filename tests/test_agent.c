@@ -8,7 +8,7 @@
 #include "gnp/gnp_agent.h"
 #include "gnp/gnp_reward.h"
 
-static const gnp_learning_t frozen = {0, 0, 0, false};
+static const gnp_learning_t frozen = {0, 0, 0, false, 0};
 
 static void set_processing(gnp_genome_t *g, unsigned i, unsigned ip, uint8_t wheel, int speed,
                            uint8_t to)
@@ -150,7 +150,7 @@ static void test_two_stage_sarsa_by_hand(void **state)
 {
     gnp_genome_t g;
     gnp_agent_t a;
-    gnp_learning_t L = {0, 16384, 16384, true};
+    gnp_learning_t L = {0, 16384, 16384, true, 0};
     uint16_t s[GNP_SENSORS] = {0};
     gnp_wheels_t w;
     (void)state;
@@ -201,7 +201,7 @@ static void test_learning_off_freezes_q(void **state)
     gnp_genome_t g;
     gnp_agent_t a;
     test_rng_t r = {5};
-    gnp_learning_t L = {GNP_P15_RATIO(15, 100), 22938, 29491, false};
+    gnp_learning_t L = {GNP_P15_RATIO(15, 100), 22938, 29491, false, 0};
     uint16_t s[GNP_SENSORS];
     int k, j;
     (void)state;
@@ -236,7 +236,7 @@ static void test_init_rejects_bad_input(void **state)
     gnp_genome_t g;
     gnp_agent_t a;
     gnp_fault_t f;
-    gnp_learning_t bad = {32769, 0, 0, true};
+    gnp_learning_t bad = {32769, 0, 0, true, 0};
     (void)state;
     build_hand_genome(&g);
     g.node[3].sub[0].param[GNP_PARAM_ALPHA] = 100; /* beta == alpha */
@@ -253,6 +253,76 @@ static void test_init_rejects_bad_input(void **state)
     assert_int_equal(gnp_agent_init(&a, &g, &frozen, 1u, NULL), GNP_OK);
     assert_int_equal(gnp_agent_set_learning(&a, &bad), GNP_ERR_LEARNING_PARAM);
     assert_int_equal(a.learn.epsilon, 0);
+    bad.epsilon = 0;
+    bad.fixed_stages = 4; /* no such stage */
+    assert_int_equal(gnp_agent_set_learning(&a, &bad), GNP_ERR_LEARNING_PARAM);
+}
+
+/* Observer: records what the agent reports, and checks the fixed stages. */
+typedef struct {
+    unsigned calls;
+    unsigned nonzero_sub;
+    unsigned nonzero_conn;
+} visits_t;
+
+static void count_visit(void *ctx, uint8_t node, uint8_t sub, uint8_t branch, uint8_t conn)
+{
+    visits_t *v = ctx;
+    (void)branch;
+    assert_true(node >= 1 && node < GNP_MAX_NODES);
+    v->calls++;
+    v->nonzero_sub += sub != 0 ? 1u : 0u;
+    v->nonzero_conn += conn != 0 ? 1u : 0u;
+}
+
+static void run_fixed(uint8_t fixed, visits_t *v, gnp_genome_t *after, const gnp_genome_t *g)
+{
+    gnp_agent_t a;
+    gnp_learning_t L = {32768, 22938, 29491, true, fixed}; /* eps = 1: always explore */
+    uint16_t s[GNP_SENSORS] = {400, 0, 900, 0, 100, 0, 700, 0};
+    int k;
+    memset(v, 0, sizeof *v);
+    assert_int_equal(gnp_agent_init(&a, g, &L, 5u, NULL), GNP_OK);
+    gnp_agent_observe(&a, count_visit, v);
+    for (k = 0; k < 300; k++) {
+        gnp_agent_step(&a, s, 2000);
+    }
+    *after = *g;
+    gnp_agent_store_q(&a, after);
+}
+
+static void test_fixed_stages_for_ablations(void **state)
+{
+    gnp_genome_t g, after;
+    test_rng_t r = {21};
+    visits_t v;
+    unsigned i, ip;
+    (void)state;
+    test_genome_random(&g, GNP_MAX_NODES, &r, 0);
+
+    /* Full TSRL with eps = 1 explores both stages (when they have a choice). */
+    run_fixed(0, &v, &after, &g);
+    assert_true(v.calls >= 300u * 2u);
+    assert_true(GNP_SUBNODES == 1 || v.nonzero_sub > 0);
+    assert_true(GNP_CONNECTIONS == 1 || v.nonzero_conn > 0);
+
+    /* Single-stage GNP-RL: connection 0 always, QBS untouched, QSS learns. */
+    run_fixed(GNP_FIX_CONNECTION, &v, &after, &g);
+    assert_int_equal(v.nonzero_conn, 0);
+    assert_true(GNP_SUBNODES == 1 || v.nonzero_sub > 0);
+    for (i = 1; i < g.n_nodes; i++) {
+        for (ip = 0; ip < GNP_SUBNODES; ip++) {
+            assert_memory_equal(after.node[i].sub[ip].branch, g.node[i].sub[ip].branch,
+                                sizeof g.node[i].sub[ip].branch);
+        }
+    }
+    assert_memory_not_equal(&after, &g, sizeof g);
+
+    /* Plain GNP: sub node 0 and connection 0 always; no Q value moves. */
+    run_fixed(GNP_FIX_SUBNODE | GNP_FIX_CONNECTION, &v, &after, &g);
+    assert_int_equal(v.nonzero_sub, 0);
+    assert_int_equal(v.nonzero_conn, 0);
+    assert_memory_equal(&after, &g, sizeof g);
 }
 
 /* Runs a scripted episode; returns the FNV-1a hash of every step's wheel
@@ -262,7 +332,7 @@ static uint64_t scripted_run(uint32_t agent_seed, gnp_p15_t eps, gnp_p15_t alpha
     gnp_genome_t g;
     gnp_agent_t a;
     test_rng_t r = {77};
-    gnp_learning_t L = {eps, alpha, GNP_P15_RATIO(9, 10), true};
+    gnp_learning_t L = {eps, alpha, GNP_P15_RATIO(9, 10), true, 0};
     uint16_t s[GNP_SENSORS];
     gnp_q12_t reward = 0;
     uint64_t h = TEST_FNV_INIT;
@@ -312,7 +382,7 @@ static void test_saturation_stress(void **state)
     gnp_genome_t g;
     gnp_agent_t a;
     test_rng_t r = {8};
-    gnp_learning_t L = {GNP_P15_RATIO(1, 2), 32768, 32768, true};
+    gnp_learning_t L = {GNP_P15_RATIO(1, 2), 32768, 32768, true, 0};
     uint16_t s[GNP_SENSORS] = {500, 500, 500, 500, 500, 500, 500, 500};
     int k;
     (void)state;
@@ -333,6 +403,7 @@ int main(void)
         cmocka_unit_test(test_learning_off_freezes_q),
         cmocka_unit_test(test_init_rejects_bad_input),
         cmocka_unit_test(test_deterministic_and_seed_dependent),
+        cmocka_unit_test(test_fixed_stages_for_ablations),
 #if PAPER_SHAPE /* the hash is of the paper's sizes; the small build has others */
         cmocka_unit_test(test_golden_hash),
 #endif

@@ -11,7 +11,8 @@ static gnp_status_t check_learning(const gnp_learning_t *learn)
     if (learn == NULL) {
         return GNP_ERR_NULL;
     }
-    if (learn->epsilon > GNP_P15_ONE || learn->alpha > GNP_P15_ONE || learn->gamma > GNP_P15_ONE) {
+    if (learn->epsilon > GNP_P15_ONE || learn->alpha > GNP_P15_ONE || learn->gamma > GNP_P15_ONE ||
+        (learn->fixed_stages & ~(GNP_FIX_SUBNODE | GNP_FIX_CONNECTION)) != 0u) {
         return GNP_ERR_LEARNING_PARAM;
     }
     return GNP_OK;
@@ -61,7 +62,15 @@ gnp_status_t gnp_agent_init(gnp_agent_t *agent, const gnp_genome_t *genome,
     agent->last_nodes = 0;
     agent->last_units = 0;
     agent->steps = 0;
+    agent->observer = NULL;
+    agent->observer_ctx = NULL;
     return GNP_OK;
+}
+
+void gnp_agent_observe(gnp_agent_t *agent, gnp_observer_fn fn, void *ctx)
+{
+    agent->observer = fn;
+    agent->observer_ctx = ctx;
 }
 
 gnp_status_t gnp_agent_set_learning(gnp_agent_t *agent, const gnp_learning_t *learn)
@@ -104,12 +113,13 @@ gnp_wheels_t gnp_agent_step(gnp_agent_t *agent, const uint16_t sensors[GNP_SENSO
     gnp_q12_t reward = reward_prev; /* credited to the first update of each stage */
     unsigned units = 0;
     unsigned nodes = 0;
+    bool fix_sub = (L->fixed_stages & GNP_FIX_SUBNODE) != 0u;
+    bool fix_conn = (L->fixed_stages & GNP_FIX_CONNECTION) != 0u;
 
     while (units < GNP_STEP_TIME_UNITS) {
         uint8_t i = agent->current;
         const gnp_node_t *node = &g->node[i];
         gnp_pending_t next;
-        gnp_q12_t *q_branch;
 
         nodes++;
         if (node->kind == (uint8_t)GNP_NODE_START) {
@@ -118,20 +128,31 @@ gnp_wheels_t gnp_agent_step(gnp_agent_t *agent, const uint16_t sensors[GNP_SENSO
         }
         /* Stage 1: choose the sub node, then update the previous stage-1 pair. */
         next.node = i;
-        next.sub = gnp_select_epsilon_greedy(agent->q_sub[i], GNP_SUBNODES, L->epsilon, &agent->rng);
-        if (learn) {
-            gnp_q12_t *q = &agent->q_sub[agent->pending.node][agent->pending.sub];
-            *q = gnp_sarsa_update(*q, reward, agent->q_sub[i][next.sub], L->alpha, L->gamma);
+        if (fix_sub) {
+            next.sub = 0;
+        } else {
+            next.sub = gnp_select_epsilon_greedy(agent->q_sub[i], GNP_SUBNODES, L->epsilon, &agent->rng);
+            if (learn) {
+                gnp_q12_t *q = &agent->q_sub[agent->pending.node][agent->pending.sub];
+                *q = gnp_sarsa_update(*q, reward, agent->q_sub[i][next.sub], L->alpha, L->gamma);
+            }
         }
         next.branch = run_subnode(agent, node->kind, &node->sub[next.sub], sensors, &units);
 
         /* Stage 2: choose the connection, then update the previous stage-2 pair. */
-        q_branch = agent->q_conn[i][next.sub][next.branch];
-        next.conn = gnp_select_epsilon_greedy(q_branch, GNP_CONNECTIONS, L->epsilon, &agent->rng);
-        if (learn) {
-            const gnp_pending_t *p = &agent->pending;
-            gnp_q12_t *q = &agent->q_conn[p->node][p->sub][p->branch][p->conn];
-            *q = gnp_sarsa_update(*q, reward, q_branch[next.conn], L->alpha, L->gamma);
+        if (fix_conn) {
+            next.conn = 0;
+        } else {
+            gnp_q12_t *q_branch = agent->q_conn[i][next.sub][next.branch];
+            next.conn = gnp_select_epsilon_greedy(q_branch, GNP_CONNECTIONS, L->epsilon, &agent->rng);
+            if (learn) {
+                const gnp_pending_t *p = &agent->pending;
+                gnp_q12_t *q = &agent->q_conn[p->node][p->sub][p->branch][p->conn];
+                *q = gnp_sarsa_update(*q, reward, q_branch[next.conn], L->alpha, L->gamma);
+            }
+        }
+        if (agent->observer != NULL) {
+            agent->observer(agent->observer_ctx, i, next.sub, next.branch, next.conn);
         }
         agent->pending = next;
         agent->has_pending = true;

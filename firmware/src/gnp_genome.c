@@ -21,7 +21,7 @@ static const char status_names[GNP_STATUS_COUNT][56] = {
     "connection to the start node",
     "unused slot is not zero",
     "checksum mismatch",
-    "learning parameter above 1.0",
+    "learning parameter out of range",
 };
 
 const char *gnp_status_name(gnp_status_t status)

@@ -39,13 +39,34 @@
 #include "gnp/gnp_genome.h"
 #include "gnp/gnp_rng.h"
 
+/*
+ * Stages that do not choose (for ablations; 0 = the full GNP-TSRL):
+ *   GNP_FIX_SUBNODE     stage 1 off: always sub node 0, QSS never used
+ *   GNP_FIX_CONNECTION  stage 2 off: always connection 0, QBS never used
+ * GNP_FIX_CONNECTION alone is single-stage GNP-RL (sub nodes learn, one
+ * connection per branch, as Mabu et al. 2007); both together is plain GNP
+ * (one sub node, one connection: the rest of the genome is never read).
+ * A fixed stage makes no PRNG draws and no updates.
+ */
+#define GNP_FIX_SUBNODE 1u
+#define GNP_FIX_CONNECTION 2u
+
 /* Learning parameters of one agent (paper, Table 2). */
 typedef struct {
-    gnp_p15_t epsilon; /* exploration probability of both stages */
-    gnp_p15_t alpha;   /* learning rate */
-    gnp_p15_t gamma;   /* discount rate per node transition */
-    bool learning;     /* false: pure execution, Q tables never change */
+    gnp_p15_t epsilon;    /* exploration probability of both stages */
+    gnp_p15_t alpha;      /* learning rate */
+    gnp_p15_t gamma;      /* discount rate per node transition */
+    bool learning;        /* false: pure execution, Q tables never change */
+    uint8_t fixed_stages; /* GNP_FIX_* flags; 0 for GNP-TSRL */
 } gnp_learning_t;
+
+/*
+ * Optional observer of every node execution (host-side analysis: visit
+ * counts, traces).  Called after the node's connection is chosen, with the
+ * node, sub node, branch and connection taken.  NULL on a robot; costs one
+ * test per node when unused.
+ */
+typedef void (*gnp_observer_fn)(void *ctx, uint8_t node, uint8_t sub, uint8_t branch, uint8_t conn);
 
 typedef struct {
     int8_t right; /* the paper's vR, -10..10 */
@@ -73,6 +94,8 @@ typedef struct {
     uint8_t last_nodes;   /* nodes executed by the last step */
     uint8_t last_units;   /* time units used by the last step */
     uint32_t steps;       /* control steps taken */
+    gnp_observer_fn observer; /* NULL unless gnp_agent_observe() set one */
+    void *observer_ctx;
 } gnp_agent_t;
 
 /*
@@ -95,6 +118,10 @@ gnp_wheels_t gnp_agent_step(gnp_agent_t *agent, const uint16_t sensors[GNP_SENSO
 /* Change the learning parameters between steps (e.g. training -> deployment).
  * Rejects values above 1.0 and leaves the agent unchanged then. */
 gnp_status_t gnp_agent_set_learning(gnp_agent_t *agent, const gnp_learning_t *learn);
+
+/* Call fn(ctx, ...) for every node the agent executes from now on (NULL to
+ * stop).  The start node is not reported. */
+void gnp_agent_observe(gnp_agent_t *agent, gnp_observer_fn fn, void *ctx);
 
 /* Copy the learned Q tables into a genome (normally a copy of the agent's own
  * genome, for export after training).  Only the Q values are written. */

@@ -92,7 +92,7 @@ typedef enum {
     GNP_ERR_CONNECTION_START,  /* target is the start node */
     GNP_ERR_UNUSED_NONZERO,    /* a slot the interpreter never reads is not 0 */
     GNP_ERR_CHECKSUM,          /* stored checksum differs from the contents */
-    GNP_ERR_LEARNING_PARAM,    /* epsilon / alpha / gamma above 1.0 */
+    GNP_ERR_LEARNING_PARAM,    /* epsilon / alpha / gamma above 1.0, unknown fixed_stages bit */
     GNP_STATUS_COUNT
 } gnp_status_t;
 
