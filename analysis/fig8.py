@@ -1,0 +1,93 @@
+#!/usr/bin/python3
+"""Figure 8 of the paper: average best training fitness per generation.
+
+For each case, reads the log.csv of every training run (columns by name:
+`gen` and `best`), averages the best fitness over the runs generation by
+generation, and draws the mean with a band of +-1 standard deviation across
+runs (and the min..max range, lighter).
+
+usage: fig8.py OUT.png CASE=RUN_DIR[,RUN_DIR...] [CASE=...]
+   or  (from analyze.py) fig8.draw(out, {case: [log.csv paths]})
+"""
+
+import csv
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def read_best(path):
+    gens, best = [], []
+    with open(path, newline="") as f:
+        reader = csv.DictReader(f)
+        if reader.fieldnames is None or "gen" not in reader.fieldnames or "best" not in reader.fieldnames:
+            raise SystemExit(f"{path}: needs columns 'gen' and 'best'")
+        for line, row in enumerate(reader, start=2):
+            try:
+                gens.append(int(row["gen"]))
+                best.append(float(row["best"]))
+            except ValueError as e:
+                raise SystemExit(f"{path}:{line}: {e}")
+    return np.array(gens), np.array(best)
+
+
+def curves(logs):
+    """Per-generation mean, sd, min and max of the best fitness over runs,
+    truncated to the generations every run reached."""
+    series = [read_best(p) for p in logs]
+    n = min(len(g) for g, _ in series)
+    gens = series[0][0][:n]
+    data = np.vstack([b[:n] for _, b in series])
+    sd = data.std(axis=0, ddof=1) if len(series) > 1 else np.zeros(n)
+    return gens, data.mean(axis=0), sd, data.min(axis=0), data.max(axis=0), len(series)
+
+
+COLORS = {"A": "tab:blue", "B": "tab:red", "RL": "tab:green", "GNP": "tab:gray"}
+
+
+def draw(out, logs_by_case, title="Average best fitness in the training phase"):
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    summary = {}
+    for case, logs in sorted(logs_by_case.items()):
+        if not logs:
+            continue
+        gens, mean, sd, lo, hi, n = curves(logs)
+        color = COLORS.get(case, None)
+        label = f"TSRL({case})" if case in ("A", "B") else case
+        ax.plot(gens, mean, color=color, label=f"{label}, {n} runs")
+        ax.fill_between(gens, mean - sd, mean + sd, color=color, alpha=0.25, linewidth=0)
+        ax.fill_between(gens, lo, hi, color=color, alpha=0.08, linewidth=0)
+        summary[case] = {"runs": n, "generations": int(gens[-1]) if len(gens) else 0,
+                         "final_mean": float(mean[-1]), "final_sd": float(sd[-1])}
+    ax.set_xlabel("generation")
+    ax.set_ylabel("best fitness (mean over runs)")
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="lower right")
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+    return summary
+
+
+def main(argv):
+    if len(argv) < 3 or argv[1] in ("-h", "--help"):
+        print(__doc__)
+        return 0 if len(argv) > 1 else 2
+    logs = {}
+    for arg in argv[2:]:
+        case, _, dirs = arg.partition("=")
+        if not dirs:
+            print(f"fig8.py: expected CASE=DIR[,DIR...], got '{arg}'", file=sys.stderr)
+            return 2
+        logs[case] = [d.rstrip("/") + "/log.csv" for d in dirs.split(",")]
+    print(draw(argv[1], logs))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
