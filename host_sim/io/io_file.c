@@ -1,0 +1,172 @@
+/* io_file.c - whole-file reads and atomic writes (see io_file.h). */
+#include "io/io_file.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+static int fail_errno(char *err, size_t err_len, const char *path, const char *what, int e)
+{
+    if (err != NULL && err_len > 0) {
+        snprintf(err, err_len, "%s: %s: %s", path, what, strerror(e));
+    }
+    return -1;
+}
+
+int io_file_read(const char *path, size_t max_len, char **data, size_t *len, char *err,
+                 size_t err_len)
+{
+    FILE *f;
+    char *buf = NULL;
+    size_t cap = 0, n = 0;
+
+    *data = NULL;
+    *len = 0;
+    f = fopen(path, "rb");
+    if (f == NULL) {
+        return fail_errno(err, err_len, path, "cannot open", errno);
+    }
+    for (;;) {
+        size_t got;
+        if (cap - n < 4096) {
+            size_t ncap = cap == 0 ? 16384 : cap * 2;
+            char *nbuf;
+            if (n > max_len) {
+                fclose(f);
+                free(buf);
+                if (err != NULL && err_len > 0) {
+                    snprintf(err, err_len, "%s: larger than %zu bytes, not a data file of ours",
+                             path, max_len);
+                }
+                return -1;
+            }
+            nbuf = realloc(buf, ncap + 1);
+            if (nbuf == NULL) {
+                fclose(f);
+                free(buf);
+                return fail_errno(err, err_len, path, "cannot read", ENOMEM);
+            }
+            buf = nbuf;
+            cap = ncap;
+        }
+        got = fread(buf + n, 1, cap - n, f);
+        n += got;
+        if (got == 0) {
+            break;
+        }
+    }
+    if (ferror(f)) {
+        int e = errno;
+        fclose(f);
+        free(buf);
+        return fail_errno(err, err_len, path, "cannot read", e);
+    }
+    fclose(f);
+    if (n > max_len) {
+        free(buf);
+        if (err != NULL && err_len > 0) {
+            snprintf(err, err_len, "%s: larger than %zu bytes, not a data file of ours", path,
+                     max_len);
+        }
+        return -1;
+    }
+    buf[n] = '\0';
+    *data = buf;
+    *len = n;
+    return 0;
+}
+
+/* "dir/name" -> "dir/.name.tmp.XXXXXX" (mkstemp's template). */
+static char *temp_template(const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    size_t dir_len = slash == NULL ? 0 : (size_t)(slash - path) + 1;
+    const char *base = path + dir_len;
+    size_t n = strlen(path) + 16;
+    char *t = malloc(n);
+    if (t != NULL) {
+        snprintf(t, n, "%.*s.%s.tmp.XXXXXX", (int)dir_len, path, base);
+    }
+    return t;
+}
+
+/* Make the rename durable: fsync the directory that holds path.  Best
+ * effort: some file systems refuse to fsync a directory. */
+static void sync_parent_dir(const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    char *dir;
+    int fd;
+    if (slash == NULL) {
+        dir = strdup(".");
+    } else if (slash == path) {
+        dir = strdup("/");
+    } else {
+        dir = strndup(path, (size_t)(slash - path));
+    }
+    if (dir == NULL) {
+        return;
+    }
+    fd = open(dir, O_RDONLY);
+    if (fd >= 0) {
+        (void)fsync(fd);
+        close(fd);
+    }
+    free(dir);
+}
+
+int io_file_write_atomic(const char *path, const void *data, size_t len, char *err,
+                         size_t err_len)
+{
+    char *tmp = temp_template(path);
+    const char *p = data;
+    size_t done = 0;
+    int fd, e;
+
+    if (tmp == NULL) {
+        return fail_errno(err, err_len, path, "cannot write", ENOMEM);
+    }
+    fd = mkstemp(tmp);
+    if (fd < 0) {
+        e = errno;
+        free(tmp);
+        return fail_errno(err, err_len, path, "cannot create a temporary file beside it", e);
+    }
+    while (done < len) {
+        ssize_t w = write(fd, p + done, len - done);
+        if (w < 0) {
+            if (errno == EINTR) {
+                continue;
+            }
+            goto fail;
+        }
+        done += (size_t)w;
+    }
+    if (fchmod(fd, 0644) != 0 || fsync(fd) != 0) {
+        goto fail;
+    }
+    if (close(fd) != 0) {
+        fd = -1;
+        goto fail;
+    }
+    fd = -1;
+    if (rename(tmp, path) != 0) {
+        goto fail;
+    }
+    free(tmp);
+    sync_parent_dir(path);
+    return 0;
+
+fail:
+    e = errno;
+    if (fd >= 0) {
+        close(fd);
+    }
+    unlink(tmp);
+    free(tmp);
+    return fail_errno(err, err_len, path, "cannot write", e);
+}

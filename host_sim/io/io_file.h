@@ -1,0 +1,29 @@
+/*
+ * io_file.h - whole-file reads and atomic writes for the host's data files
+ * (genome files, exported headers).
+ *
+ * An atomic write goes to a temporary file in the target's own directory
+ * (same file system, so rename() is atomic), is flushed to disk, then renamed
+ * over the target: a reader sees the old file or the new one, never half a
+ * file, and a failed write leaves the old file untouched.
+ *
+ * Errors: every function returns 0 on success and -1 on failure with a
+ * message in err that names the path ("<path>: <what>: <strerror>").
+ */
+#ifndef IO_FILE_H
+#define IO_FILE_H
+
+#include <stddef.h>
+
+/* Read the whole file into a new NUL-terminated buffer (free() it).
+ * Files longer than max_len bytes are refused: data files are small, and a
+ * cap keeps a wrong path (a device, a log) from eating memory. */
+int io_file_read(const char *path, size_t max_len, char **data, size_t *len, char *err,
+                 size_t err_len);
+
+/* Replace path with exactly len bytes of data, atomically (see above).  The
+ * new file gets mode 0644. */
+int io_file_write_atomic(const char *path, const void *data, size_t len, char *err,
+                         size_t err_len);
+
+#endif /* IO_FILE_H */
