@@ -194,6 +194,45 @@ HOST_LIBS     := -lm -pthread
 # ---- host_sim: simulator (host_sim/sim) -----------------------------------------
 
 # ---- host_sim: genome files and export (host_sim/io) --------------------------
+#
+# Genome files are JSON read with cJSON (libcjson-dev); export writes the
+# C header the firmware compiles in (docs/genome-format.md).
+# `make genomes/NAME.h` exports genomes/NAME.json with the gnp program.
+
+IO_SRCS   := host_sim/io/io_file.c host_sim/io/io_genome.c host_sim/io/io_export.c
+HOST_SRCS += $(IO_SRCS) host_sim/cli/cmd_export.c host_sim/cli/cmd_validate.c
+HOST_LIBS += -lcjson
+IO_TEST_OBJS := $(IO_SRCS:%.c=$(B)/test/%.o)
+
+IO_TESTS  := io_genome io_export
+TEST_BINS += $(IO_TESTS:%=$(B)/test/tests/test_%)
+# unit-test's own prerequisite list is expanded before this section, so
+# this section names what it needs built.
+unit-test: $(IO_TESTS:%=$(B)/test/tests/test_%)
+$(IO_TESTS:%=$(B)/test/tests/test_%): $(B)/test/tests/test_%: $(B)/test/tests/test_%.o \
+    $(B)/test/tests/gnp_test_util.o $(IO_TEST_OBJS) $(B)/test/libgnp.a
+	$(call msg,LINK,$@)
+	$(Q)$(CC) $(SAN) $^ $(CMOCKA_LIBS) -lcjson -lm -o $@
+
+# The exported-header check (tests/test_io_export_header.sh) compiles a
+# header with the core's own flags, so the flags are written where it finds
+# them; io_export_run_json is the same run done from the JSON file.
+TEST_SCRIPTS += tests/test_io_export_header.sh
+# ($(B)/gnp, not $(GNP): that name is defined further down.)
+IO_TEST_PREREQS := $(B)/gnp $(B)/host/libgnp.a $(B)/io-test/flags.sh $(B)/io-test/io_export_run_json
+TEST_PREREQS += $(IO_TEST_PREREQS)
+unit-test: $(IO_TEST_PREREQS)
+$(B)/io-test/flags.sh: Makefile
+	@mkdir -p $(@D)
+	$(Q)printf "CC='%s'\nSTRICT='%s'\nFW_INC='%s'\nARM_CC='%s'\nARM_CFLAGS='%s'\n" \
+	    '$(CC)' '$(STRICT)' '$(FW_INC)' '$(ARM_CC)' '$(ARM_CFLAGS)' > $@
+$(B)/io-test/io_export_run_json: tests/io_export_run.c $(IO_SRCS:%.c=$(B)/host/%.o) $(B)/host/libgnp.a
+	@mkdir -p $(@D)
+	$(call msg,LINK,$@)
+	$(Q)$(CC) $(HOST_SIM_CFLAGS) -O2 $(HOST_FP) -DIO_RUN_FROM_JSON $^ -lcjson -lm -o $@
+
+genomes/%.h: genomes/%.json $(B)/gnp
+	$(Q)$(B)/gnp export $< -o $@
 
 # ---- host_sim: trainer (host_sim/ga) ----------------------------------------------
 
