@@ -385,15 +385,18 @@ static void test_cjson_variants(void **state)
     io_genome_meta_free(&mb);
 }
 
-/* A loaded genome is either rejected with a message or fully valid. */
-static void check_mutant(const char *text, size_t len)
+/* A loaded genome is either rejected with a message or fully valid.
+ * Returns 1 if it loaded. */
+static int check_mutant(const char *text, size_t len)
 {
+    int ok;
     static gnp_genome_t g;
     io_genome_meta_t m;
     char err[512];
     io_genome_meta_init(&m);
     err[0] = '\0';
-    if (io_genome_from_json(text, len, "fuzz", &g, &m, err, sizeof err) == 0) {
+    ok = io_genome_from_json(text, len, "fuzz", &g, &m, err, sizeof err) == 0;
+    if (ok) {
         assert_int_equal(gnp_genome_verify(&g, NULL), GNP_OK);
         assert_int_equal(io_genome_meta_check(&m, err, sizeof err), 0);
         assert_non_null(m.config);
@@ -402,6 +405,7 @@ static void check_mutant(const char *text, size_t len)
         assert_null(m.config);
     }
     io_genome_meta_free(&m);
+    return ok;
 }
 
 /* Byte mutations, insertions, deletions and truncations of good files.  The
@@ -456,16 +460,11 @@ static void test_fuzz_mutations(void **state)
                 break;
             }
         }
-        check_mutant(buf, len);
-        {
-            /* Count successes to show the harness reaches past the parser. */
-            static gnp_genome_t g;
-            if (io_genome_from_json(buf, len, "fuzz", &g, NULL, NULL, 0) == 0) {
-                loaded++;
-            }
-        }
+        /* Successes are counted to show the harness reaches past the parser. */
+        loaded += check_mutant(buf, len);
         free(buf);
     }
+    print_message("fuzz: %d of 6000 mutants loaded and validated\n", loaded);
     assert_true(loaded > 100);
     free(bases[0]);
     free(bases[1]);

@@ -25,8 +25,12 @@
  * never a crash and never a partly filled genome that passes as good.
  *
  * Errors: functions take err / err_len (err may be NULL) and return 0 on
- * success, -1 with the message in err.  Thread safety: functions share no
- * state and may run in parallel on different objects.
+ * success, -1 with the message in err.  Thread safety: these functions
+ * keep no state of their own and may run in parallel on different objects;
+ * cJSON itself records the position of its last parse error in a global, so
+ * two threads failing to parse at the same moment race on that word (the
+ * results are unaffected: the position used here comes from the call's own
+ * return value, but ThreadSanitizer reports it).
  */
 #ifndef IO_GENOME_H
 #define IO_GENOME_H
