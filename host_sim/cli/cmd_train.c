@@ -1,0 +1,287 @@
+/* cmd_train.c - `gnp train`: evolve GNP-TSRL genomes (docs/training.md). */
+#include <errno.h>
+#include <getopt.h>
+#include <inttypes.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli/cli.h"
+#include "ga/ga_config.h"
+#include "ga/ga_train.h"
+
+static void usage(FILE *out)
+{
+    size_t k;
+    char name[64];
+    fprintf(out,
+            "usage: gnp train [--preset NAME | --config FILE] [--run DIR] [options]\n"
+            "       gnp train --resume --run DIR [--generations N] [--threads N]\n"
+            "\n"
+            "Evolves GNP-TSRL genomes in the training arena and writes a run directory:\n"
+            "config.ini, log.csv, checkpoint.bin, best.json, best.h (docs/training.md).\n"
+            "\n"
+            "  --preset NAME       configs/NAME.ini (default: default)\n"
+            "  --config FILE       a configuration file instead of a preset\n"
+            "  --run DIR           the run directory (default: runs/<preset>-s<seed>)\n"
+            "  --generations N     run.generations\n"
+            "  --population N      ga.population (offspring counts keep their proportions)\n"
+            "  --seed N            run.seed\n"
+            "  --threads N         evaluation threads, 0 = all cores (default); results do\n"
+            "                      not depend on it\n"
+            "  --set SECTION.KEY=VALUE   any setting (repeatable; listed below)\n"
+            "  --resume            continue the run in --run from its checkpoint; only\n"
+            "                      --generations, --threads and run.checkpoint_every may change\n"
+            "  --force             start again in a non-empty run directory\n"
+            "  --export-json FILE  at the end, also save the best genome to FILE\n"
+            "  --export-header FILE   and its C header to FILE\n"
+            "  --quiet             no progress line (it is shown only on a terminal anyway)\n"
+            "  --help              this text\n"
+            "\n"
+            "Exit status: 0 done, 1 failed (I/O), 2 bad input (flags, config, arena, run dir).\n"
+            "\nSettings (INI [section] key; defaults are the paper's Table 2, case A):\n");
+    for (k = 0; k < ga_config_setting_count(); k++) {
+        fprintf(out, "  %-28s %s\n", ga_config_setting_name(k, name, sizeof name),
+                ga_config_setting_help(k));
+    }
+}
+
+enum {
+    OPT_PRESET = 256,
+    OPT_CONFIG,
+    OPT_RUN,
+    OPT_GENERATIONS,
+    OPT_POPULATION,
+    OPT_SEED,
+    OPT_THREADS,
+    OPT_SET,
+    OPT_RESUME,
+    OPT_FORCE,
+    OPT_EXPORT_JSON,
+    OPT_EXPORT_HEADER,
+    OPT_QUIET,
+    OPT_HELP
+};
+
+#define MAX_SETS 64
+
+static int parse_u32(const char *flag, const char *s, uint32_t *out)
+{
+    char *end = NULL;
+    unsigned long long v;
+    errno = 0;
+    if (*s == '\0' || *s == '-' || *s == '+') {
+        fprintf(stderr, "gnp train: %s: '%s' is not a non-negative integer\n", flag, s);
+        return -1;
+    }
+    v = strtoull(s, &end, 10);
+    if (errno != 0 || *end != '\0' || v > UINT32_MAX) {
+        fprintf(stderr, "gnp train: %s: '%s' is not a non-negative integer\n", flag, s);
+        return -1;
+    }
+    *out = (uint32_t)v;
+    return 0;
+}
+
+int cmd_train(int argc, char **argv)
+{
+    static const struct option options[] = {
+        {"preset", required_argument, NULL, OPT_PRESET},
+        {"config", required_argument, NULL, OPT_CONFIG},
+        {"run", required_argument, NULL, OPT_RUN},
+        {"generations", required_argument, NULL, OPT_GENERATIONS},
+        {"population", required_argument, NULL, OPT_POPULATION},
+        {"seed", required_argument, NULL, OPT_SEED},
+        {"threads", required_argument, NULL, OPT_THREADS},
+        {"set", required_argument, NULL, OPT_SET},
+        {"resume", no_argument, NULL, OPT_RESUME},
+        {"force", no_argument, NULL, OPT_FORCE},
+        {"export-json", required_argument, NULL, OPT_EXPORT_JSON},
+        {"export-header", required_argument, NULL, OPT_EXPORT_HEADER},
+        {"quiet", no_argument, NULL, OPT_QUIET},
+        {"help", no_argument, NULL, OPT_HELP},
+        {NULL, 0, NULL, 0},
+    };
+    const char *preset = NULL, *config = NULL, *run = NULL;
+    const char *generations = NULL, *population = NULL, *seed = NULL;
+    const char *sets[MAX_SETS];
+    size_t n_sets = 0, k;
+    bool quiet = false;
+    char path[GA_PATH_MAX], run_buf[GA_PATH_MAX], err[GA_ERR_LEN];
+    ga_config_t cfg;
+    ga_train_options_t opt;
+    ga_train_result_t res;
+    int c, rc;
+
+    ga_train_options_default(&opt);
+    opterr = 0;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "", options, NULL)) != -1) {
+        switch (c) {
+        case OPT_PRESET:
+            preset = optarg;
+            break;
+        case OPT_CONFIG:
+            config = optarg;
+            break;
+        case OPT_RUN:
+            run = optarg;
+            break;
+        case OPT_GENERATIONS:
+            generations = optarg;
+            break;
+        case OPT_POPULATION:
+            population = optarg;
+            break;
+        case OPT_SEED:
+            seed = optarg;
+            break;
+        case OPT_THREADS:
+            if (parse_u32("--threads", optarg, &opt.threads) != 0) {
+                return CLI_BAD_INPUT;
+            }
+            break;
+        case OPT_SET:
+            if (n_sets == MAX_SETS) {
+                fprintf(stderr, "gnp train: more than %d --set\n", MAX_SETS);
+                return CLI_BAD_INPUT;
+            }
+            sets[n_sets++] = optarg;
+            break;
+        case OPT_RESUME:
+            opt.resume = true;
+            break;
+        case OPT_FORCE:
+            opt.force = true;
+            break;
+        case OPT_EXPORT_JSON:
+            opt.export_json = optarg;
+            break;
+        case OPT_EXPORT_HEADER:
+            opt.export_header = optarg;
+            break;
+        case OPT_QUIET:
+            quiet = true;
+            break;
+        case OPT_HELP:
+            usage(stdout);
+            return CLI_OK;
+        default:
+            fprintf(stderr, "gnp train: '%s': unknown option, or it needs a value\n",
+                    argv[optind - 1]);
+            fprintf(stderr, "gnp train --help lists the options\n");
+            return CLI_BAD_INPUT;
+        }
+    }
+    if (optind < argc) {
+        fprintf(stderr, "gnp train: unexpected argument '%s'\n", argv[optind]);
+        return CLI_BAD_INPUT;
+    }
+    if (preset != NULL && config != NULL) {
+        fprintf(stderr, "gnp train: give --preset or --config, not both\n");
+        return CLI_BAD_INPUT;
+    }
+    if (opt.resume && opt.force) {
+        fprintf(stderr, "gnp train: --resume and --force contradict each other\n");
+        return CLI_BAD_INPUT;
+    }
+
+    ga_config_default(&cfg);
+    if (opt.resume) {
+        /* The run's own effective configuration; only these may change. */
+        if (run == NULL) {
+            fprintf(stderr, "gnp train: --resume needs --run DIR\n");
+            return CLI_BAD_INPUT;
+        }
+        if (preset != NULL || config != NULL || population != NULL || seed != NULL) {
+            fprintf(stderr, "gnp train: --resume takes the settings from %s/config.ini; "
+                            "--preset, --config, --population and --seed would change the "
+                            "run\n",
+                    run);
+            return CLI_BAD_INPUT;
+        }
+        for (k = 0; k < n_sets; k++) {
+            if (strncmp(sets[k], "run.generations=", 16) != 0 &&
+                strncmp(sets[k], "run.checkpoint_every=", 21) != 0) {
+                fprintf(stderr, "gnp train: --resume: --set %s would change the run (only "
+                                "run.generations and run.checkpoint_every may change)\n",
+                        sets[k]);
+                return CLI_BAD_INPUT;
+            }
+        }
+        if (snprintf(path, sizeof path, "%s/config.ini", run) >= (int)sizeof path) {
+            fprintf(stderr, "gnp train: --run: path too long\n");
+            return CLI_BAD_INPUT;
+        }
+    } else if (config != NULL) {
+        snprintf(path, sizeof path, "%s", config);
+    } else {
+        if (preset == NULL) {
+            preset = "default";
+        }
+        if (strchr(preset, '/') != NULL || strchr(preset, '.') != NULL) {
+            fprintf(stderr, "gnp train: --preset %s: a name from configs/ (use --config for a "
+                            "file)\n",
+                    preset);
+            return CLI_BAD_INPUT;
+        }
+        snprintf(path, sizeof path, "configs/%s.ini", preset);
+    }
+    if (ga_config_load(&cfg, path, err, sizeof err) != 0) {
+        fprintf(stderr, "gnp train: %s\n", err);
+        return CLI_BAD_INPUT;
+    }
+    if ((generations != NULL && ga_config_set(&cfg, "run.generations", generations, err,
+                                              sizeof err) != 0) ||
+        (population != NULL && ga_config_set(&cfg, "ga.population", population, err,
+                                             sizeof err) != 0) ||
+        (seed != NULL && ga_config_set(&cfg, "run.seed", seed, err, sizeof err) != 0)) {
+        /* err names the setting; say which flag set it. */
+        fprintf(stderr, "gnp train: --%s: %s\n",
+                generations != NULL && strncmp(err, "run.generations", 15) == 0 ? "generations"
+                : population != NULL && strncmp(err, "ga.population", 13) == 0  ? "population"
+                                                                                 : "seed",
+                err);
+        return CLI_BAD_INPUT;
+    }
+    for (k = 0; k < n_sets; k++) {
+        if (ga_config_set_assignment(&cfg, sets[k], err, sizeof err) != 0) {
+            fprintf(stderr, "gnp train: --set %s\n", err);
+            return CLI_BAD_INPUT;
+        }
+    }
+    if (ga_config_check(&cfg, err, sizeof err) != 0) {
+        fprintf(stderr, "gnp train: %s: %s\n", path, err);
+        return CLI_BAD_INPUT;
+    }
+    if (run == NULL) {
+        snprintf(run_buf, sizeof run_buf, "runs/%s-s%" PRIu64, preset != NULL ? preset : cfg.name,
+                 cfg.seed);
+        run = run_buf;
+    }
+    opt.run_dir = run;
+    opt.progress = !quiet && isatty(STDERR_FILENO);
+
+    rc = ga_train(&cfg, &opt, &res, err, sizeof err);
+    if (rc != GA_TRAIN_OK) {
+        if (opt.progress) {
+            fputc('\n', stderr);
+        }
+        fprintf(stderr, "gnp train: %s\n", err);
+        return rc == GA_TRAIN_BAD_INPUT ? CLI_BAD_INPUT : CLI_FAILED;
+    }
+    if (res.generations == 0) {
+        printf("gnp train: %s already has its %u generations; nothing to do\n", run,
+               cfg.generations);
+        return CLI_OK;
+    }
+    printf("gnp train: %s: generations %u..%u, best fitness %.6f (generation %u)\n", run,
+           res.last_gen + 1 - res.generations, res.last_gen, res.best, res.last_gen);
+    printf("throughput: %" PRIu64 " evaluations, %" PRIu64 " robot steps in %.2f s of "
+           "evaluation on %u threads: %.1f evaluations/s, %.0f robot-steps/s\n",
+           res.evaluations, res.robot_steps, res.eval_seconds, res.threads,
+           res.eval_seconds > 0 ? (double)res.evaluations / res.eval_seconds : 0.0,
+           res.eval_seconds > 0 ? (double)res.robot_steps / res.eval_seconds : 0.0);
+    return CLI_OK;
+}

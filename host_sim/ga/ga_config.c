@@ -1,0 +1,677 @@
+/* ga_config.c - the settings table and what walks it (see ga_config.h). */
+#include "ga/ga_config.h"
+
+#include <errno.h>
+#include <inttypes.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cjson/cJSON.h>
+#include <ini.h>
+
+typedef enum { T_U32, T_U64, T_REAL, T_BOOL, T_ENUM, T_STRING } setting_type_t;
+
+typedef struct {
+    const char *section;
+    const char *key;
+    setting_type_t type;
+    size_t offset;
+    size_t size;       /* T_STRING: buffer size */
+    double min, max;   /* T_U32, T_U64 (up to 2^53), T_REAL: inclusive range */
+    const char *const *names; /* T_ENUM: value k is names[k]; NULL-terminated */
+    const char *help;
+} setting_t;
+
+static const char *const q_inherit_names[] = {"lamarckian", "reset", NULL};
+static const char *const init_function_names[] = {"per_node", "random", NULL};
+static const char *const method_names[] = {"tsrl", "rl", "gnp", NULL};
+
+/* Enum settings are stored through an int pointer. */
+_Static_assert(sizeof(ga_q_inherit_t) == sizeof(int) && sizeof(ga_init_function_t) == sizeof(int) &&
+                   sizeof(ga_method_t) == sizeof(int),
+               "enum settings must be int-sized");
+
+#define OFF(field) offsetof(ga_config_t, field), sizeof(((ga_config_t *)0)->field)
+
+/* ORDER SETTING: the order in which the effective configuration is written. */
+static const setting_t settings[] = {
+    {"run", "seed", T_U64, OFF(seed), 0, 9007199254740992.0, NULL,
+     "run seed; every random draw of the run derives from it"},
+    {"run", "generations", T_U32, OFF(generations), 1, 1e7, NULL,
+     "generations to evaluate (the paper does not state its number)"},
+    {"run", "checkpoint_every", T_U32, OFF(checkpoint_every), 1, 1e7, NULL,
+     "write a checkpoint after every this many generations (and after the last)"},
+    {"run", "name", T_STRING, OFF(name), 0, 0, NULL,
+     "name of the best genome (metadata, exported header's GNP_EXPORTED_NAME)"},
+    {"run", "case", T_STRING, OFF(case_name), 0, 0, NULL,
+     "the paper's case this run follows, A or B (metadata only)"},
+    {"network", "judgment_nodes", T_U32, OFF(judgment_nodes), 1, GNP_MAX_NODES - 2, NULL,
+     "fuzzy judgment nodes (paper: 40, 5 per sensor)"},
+    {"network", "processing_nodes", T_U32, OFF(processing_nodes), 1, GNP_MAX_NODES - 2, NULL,
+     "processing nodes (paper: 20, 10 per wheel)"},
+    {"network", "subnodes", T_U32, OFF(subnodes), 1, 16, NULL,
+     "sub nodes per node, m (paper: 2; must equal the build's GNP_SUBNODES)"},
+    {"network", "connections", T_U32, OFF(connections), 1, 16, NULL,
+     "connections per branch, w (paper: 2; must equal the build's GNP_CONNECTIONS)"},
+    {"ga", "population", T_U32, OFF(population), 2, 100000, NULL, "individuals (paper: 300)"},
+    {"ga", "elite", T_U32, OFF(elite), 0, 100000, NULL,
+     "elite count for the paper's population (paper: 1); scaled for another population"},
+    {"ga", "crossover", T_U32, OFF(crossover), 0, 100000, NULL,
+     "offspring by crossover (paper: 120); scaled for another population"},
+    {"ga", "mutation", T_U32, OFF(mutation), 0, 100000, NULL,
+     "offspring by mutation (paper: 179); scaled for another population"},
+    {"ga", "tournament", T_U32, OFF(tournament), 1, 100000, NULL,
+     "tournament size (paper: 7)"},
+    {"ga", "pc", T_REAL, OFF(pc), 0, 1, NULL,
+     "crossover: probability that each node is exchanged (paper: 0.1)"},
+    {"ga", "pm", T_REAL, OFF(pm), 0, 1, NULL,
+     "mutation: probability that each connection, function, parameter changes (paper: 0.01)"},
+    {"ga", "q_inherit", T_ENUM, OFF(q_inherit), 0, 0, q_inherit_names,
+     "lamarckian: offspring inherit the Q values learned in the parent's trial; reset: Q = 0"},
+    {"ga", "init_function", T_ENUM, OFF(init_function), 0, 0, init_function_names,
+     "per_node: both sub nodes get the node's function (5 nodes per sensor, 10 per wheel); "
+     "random: each sub node draws one"},
+    {"ga", "mutate_function", T_BOOL, OFF(mutate_function), 0, 0, NULL,
+     "may mutation change a sub node's function ID (within its node kind)"},
+    {"learning", "method", T_ENUM, OFF(method), 0, 0, method_names,
+     "tsrl: two-stage Sarsa; rl: sub nodes only (GNP-RL); gnp: no learning"},
+    {"learning", "epsilon", T_REAL, OFF(epsilon), 0, 1, NULL,
+     "exploration probability (case A: 0.01, case B: 0.15)"},
+    {"learning", "alpha", T_REAL, OFF(alpha), 0, 1, NULL,
+     "learning rate (case A: 0.10, case B: 0.70)"},
+    {"learning", "gamma", T_REAL, OFF(gamma), 0, 1, NULL, "discount rate (paper: 0.9)"},
+    {"episode", "steps", T_U32, OFF(steps), 1, 10000000, NULL,
+     "robot steps of 100 ms per trial (paper: 1000)"},
+    {"episode", "trials", T_U32, OFF(trials), 1, 1000, NULL,
+     "trials per evaluation, each from the individual's own Q values; fitness = their mean "
+     "(paper: 1)"},
+    {"episode", "sensor_noise", T_REAL, OFF(sensor_noise), 0, 1023, NULL,
+     "sigma of the Gaussian noise added to each IR value (paper: 50)"},
+    {"episode", "arena", T_STRING, OFF(arena), 0, 0, NULL, "training arena file"},
+    {"episode", "start", T_STRING, OFF(start), 0, 0, NULL,
+     "start pose: a name from the arena, first (its first), or random (one per trial, from "
+     "the trial's seed)"},
+    {"implementation", "epsilon", T_REAL, OFF(impl_epsilon), 0, 1, NULL,
+     "implementation phase epsilon (paper: 0.01; not used by training)"},
+    {"implementation", "alpha", T_REAL, OFF(impl_alpha), 0, 1, NULL,
+     "implementation phase alpha (paper: 0.10; not used by training)"},
+    {"implementation", "steps", T_U32, OFF(impl_steps), 1, 10000000, NULL,
+     "implementation phase steps (paper: 3000; not used by training)"},
+};
+
+#define N_SETTINGS (sizeof settings / sizeof settings[0])
+
+void ga_config_default(ga_config_t *cfg)
+{
+    memset(cfg, 0, sizeof *cfg);
+    cfg->seed = 1;
+    cfg->generations = 100;
+    cfg->checkpoint_every = 10;
+    snprintf(cfg->name, sizeof cfg->name, "%s", "case_a");
+    snprintf(cfg->case_name, sizeof cfg->case_name, "%s", "A");
+    cfg->judgment_nodes = 40;
+    cfg->processing_nodes = 20;
+    cfg->subnodes = GNP_SUBNODES;
+    cfg->connections = GNP_CONNECTIONS;
+    cfg->population = 300;
+    cfg->elite = 1;
+    cfg->crossover = 120;
+    cfg->mutation = 179;
+    cfg->tournament = 7;
+    cfg->pc = 0.1;
+    cfg->pm = 0.01;
+    cfg->q_inherit = GA_Q_LAMARCKIAN;
+    cfg->init_function = GA_INIT_PER_NODE;
+    cfg->mutate_function = true;
+    cfg->method = GA_METHOD_TSRL;
+    cfg->epsilon = 0.01;
+    cfg->alpha = 0.10;
+    cfg->gamma = 0.9;
+    cfg->steps = 1000;
+    cfg->trials = 1;
+    cfg->sensor_noise = 50.0;
+    snprintf(cfg->arena, sizeof cfg->arena, "%s", GA_DEFAULT_ARENA);
+    snprintf(cfg->start, sizeof cfg->start, "%s", "first");
+    cfg->impl_epsilon = 0.01;
+    cfg->impl_alpha = 0.10;
+    cfg->impl_steps = 3000;
+}
+
+static void set_err(char *err, size_t len, const char *fmt, ...)
+{
+    va_list ap;
+    if (err == NULL || len == 0) {
+        return;
+    }
+    va_start(ap, fmt);
+    vsnprintf(err, len, fmt, ap);
+    va_end(ap);
+}
+
+static const setting_t *find_setting(const char *section, const char *key)
+{
+    size_t k;
+    for (k = 0; k < N_SETTINGS; k++) {
+        if (strcmp(settings[k].section, section) == 0 && strcmp(settings[k].key, key) == 0) {
+            return &settings[k];
+        }
+    }
+    return NULL;
+}
+
+static bool section_known(const char *section)
+{
+    size_t k;
+    for (k = 0; k < N_SETTINGS; k++) {
+        if (strcmp(settings[k].section, section) == 0) {
+            return true;
+        }
+    }
+    return false;
+}
+
+/* Parse value into the setting; on error write the reason (no location). */
+static int apply(ga_config_t *cfg, const setting_t *s, const char *value, char *why, size_t len)
+{
+    char *p = (char *)cfg + s->offset;
+    char *end = NULL;
+    size_t k;
+    switch (s->type) {
+    case T_U32:
+    case T_U64: {
+        unsigned long long v;
+        if (*value == '\0' || *value == '-' || *value == '+') {
+            set_err(why, len, "'%s' is not a non-negative integer", value);
+            return -1;
+        }
+        errno = 0;
+        v = strtoull(value, &end, 10);
+        if (errno != 0 || *end != '\0') {
+            set_err(why, len, "'%s' is not a non-negative integer", value);
+            return -1;
+        }
+        if ((double)v < s->min || (double)v > s->max) {
+            set_err(why, len, "%s is outside %.0f..%.0f", value, s->min, s->max);
+            return -1;
+        }
+        if (s->type == T_U32) {
+            *(uint32_t *)(void *)p = (uint32_t)v;
+        } else {
+            *(uint64_t *)(void *)p = (uint64_t)v;
+        }
+        return 0;
+    }
+    case T_REAL: {
+        double v;
+        errno = 0;
+        v = strtod(value, &end);
+        if (*value == '\0' || errno != 0 || *end != '\0' || !isfinite(v)) {
+            set_err(why, len, "'%s' is not a number", value);
+            return -1;
+        }
+        if (v < s->min || v > s->max) {
+            set_err(why, len, "%s is outside %g..%g", value, s->min, s->max);
+            return -1;
+        }
+        *(double *)(void *)p = v;
+        return 0;
+    }
+    case T_BOOL:
+        if (strcmp(value, "true") == 0 || strcmp(value, "1") == 0 || strcmp(value, "yes") == 0) {
+            *(bool *)(void *)p = true;
+            return 0;
+        }
+        if (strcmp(value, "false") == 0 || strcmp(value, "0") == 0 || strcmp(value, "no") == 0) {
+            *(bool *)(void *)p = false;
+            return 0;
+        }
+        set_err(why, len, "'%s' is not true or false", value);
+        return -1;
+    case T_ENUM:
+        for (k = 0; s->names[k] != NULL; k++) {
+            if (strcmp(value, s->names[k]) == 0) {
+                /* Every enum setting is stored as its C enum, int-sized. */
+                *(int *)(void *)p = (int)k;
+                return 0;
+            }
+        }
+        {
+            char choices[128] = "";
+            for (k = 0; s->names[k] != NULL; k++) {
+                strncat(choices, k ? ", " : "", sizeof choices - strlen(choices) - 1);
+                strncat(choices, s->names[k], sizeof choices - strlen(choices) - 1);
+            }
+            set_err(why, len, "'%s' is not one of %s", value, choices);
+        }
+        return -1;
+    case T_STRING:
+        if (strlen(value) >= s->size) {
+            set_err(why, len, "longer than %zu characters", s->size - 1);
+            return -1;
+        }
+        memcpy(p, value, strlen(value) + 1);
+        return 0;
+    }
+    set_err(why, len, "unknown setting type");
+    return -1;
+}
+
+typedef struct {
+    ga_config_t *cfg;
+    const char *path;
+    char *err;
+    size_t err_len;
+    int failed;
+} load_ctx_t;
+
+static int on_setting(void *user, const char *section, const char *name, const char *value)
+{
+    load_ctx_t *ctx = user;
+    const setting_t *s;
+    char why[GA_ERR_LEN / 2];
+    if (ctx->failed) {
+        return 0;
+    }
+    if (strcmp(section, "derived") == 0) {
+        return 1;
+    }
+    s = find_setting(section, name);
+    if (s == NULL) {
+        if (!section_known(section)) {
+            snprintf(why, sizeof why, "unknown section [%s]", section);
+        } else {
+            snprintf(why, sizeof why, "unknown key '%s' in [%s]", name, section);
+        }
+        set_err(ctx->err, ctx->err_len, "%s", why);
+        ctx->failed = 1;
+        return 0;
+    }
+    if (apply(ctx->cfg, s, value, why, sizeof why) != 0) {
+        set_err(ctx->err, ctx->err_len, "[%s] %s: %s", section, name, why);
+        ctx->failed = 1;
+        return 0;
+    }
+    return 1;
+}
+
+int ga_config_load(ga_config_t *cfg, const char *path, char *err, size_t err_len)
+{
+    load_ctx_t ctx = {cfg, path, err, err_len, 0};
+    char msg[GA_ERR_LEN];
+    FILE *f = fopen(path, "r");
+    int rc, ch, line = 1;
+    long col = 0;
+    if (f == NULL) {
+        set_err(err, err_len, "%s: cannot open: %s", path, strerror(errno));
+        return -1;
+    }
+    /* inih reads a longer line as two and would report nonsense about the
+     * second half: refuse long lines with their own message. */
+    while ((ch = getc(f)) != EOF) {
+        if (ch == '\n') {
+            line++;
+            col = 0;
+        } else if (++col >= INI_MAX_LINE - 1) {
+            set_err(err, err_len, "%s:%d: line longer than %d characters", path, line,
+                    INI_MAX_LINE - 2);
+            fclose(f);
+            return -1;
+        }
+    }
+    rewind(f);
+    msg[0] = '\0';
+    ctx.err = msg;
+    ctx.err_len = sizeof msg;
+    rc = ini_parse_file(f, on_setting, &ctx);
+    fclose(f);
+    if (rc == 0) {
+        return 0;
+    }
+    if (rc < 0) {
+        set_err(err, err_len, "%s: cannot read", path);
+    } else if (ctx.failed) {
+        /* inih returns the line of the first line its handler rejected. */
+        set_err(err, err_len, "%s:%d: %s", path, rc, msg);
+    } else {
+        set_err(err, err_len, "%s:%d: syntax error (expected [section] or key = value)", path,
+                rc);
+    }
+    return -1;
+}
+
+int ga_config_set(ga_config_t *cfg, const char *dotted_key, const char *value, char *err,
+                  size_t err_len)
+{
+    char section[64];
+    const char *dot = strchr(dotted_key, '.');
+    const setting_t *s;
+    char why[GA_ERR_LEN / 2];
+    size_t n;
+    if (dot == NULL || (n = (size_t)(dot - dotted_key)) == 0 || n >= sizeof section) {
+        set_err(err, err_len, "'%s': expected section.key (e.g. ga.population)", dotted_key);
+        return -1;
+    }
+    memcpy(section, dotted_key, n);
+    section[n] = '\0';
+    s = find_setting(section, dot + 1);
+    if (s == NULL) {
+        set_err(err, err_len, "'%s': unknown setting (gnp train --help lists them)", dotted_key);
+        return -1;
+    }
+    if (apply(cfg, s, value, why, sizeof why) != 0) {
+        set_err(err, err_len, "%s: %s", dotted_key, why);
+        return -1;
+    }
+    return 0;
+}
+
+int ga_config_set_assignment(ga_config_t *cfg, const char *assignment, char *err,
+                             size_t err_len)
+{
+    char key[128];
+    const char *eq = strchr(assignment, '=');
+    size_t n;
+    if (eq == NULL || (n = (size_t)(eq - assignment)) == 0 || n >= sizeof key) {
+        set_err(err, err_len, "'%s': expected section.key=value", assignment);
+        return -1;
+    }
+    memcpy(key, assignment, n);
+    key[n] = '\0';
+    return ga_config_set(cfg, key, eq + 1, err, err_len);
+}
+
+ga_counts_t ga_config_counts(const ga_config_t *cfg)
+{
+    ga_counts_t c;
+    uint64_t p = cfg->population;
+    uint64_t sum = (uint64_t)cfg->elite + cfg->crossover + cfg->mutation;
+    if (sum == p || sum == 0) {
+        c.elite = cfg->elite;
+        c.crossover = cfg->crossover;
+        c.mutation = cfg->mutation;
+        return c;
+    }
+    /* Integer rounding (no floating point, so every platform agrees):
+     * elite = round(p e / sum), at least 1 if the base has one;
+     * crossover = 2 round(p c / 2 sum), even; mutation = the rest. */
+    c.elite = (uint32_t)((2 * p * cfg->elite + sum) / (2 * sum));
+    if (cfg->elite > 0 && c.elite == 0) {
+        c.elite = 1;
+    }
+    c.crossover = (uint32_t)(2 * ((p * cfg->crossover + sum) / (2 * sum)));
+    if ((uint64_t)c.elite + c.crossover > p) {
+        c.crossover = (uint32_t)((p - c.elite) & ~(uint64_t)1);
+    }
+    c.mutation = (uint32_t)(p - c.elite - c.crossover);
+    return c;
+}
+
+/* The genome file's rule for names (io_genome.h). */
+static bool valid_name(const char *s, size_t min_len)
+{
+    size_t k;
+    for (k = 0; s[k] != '\0'; k++) {
+        char c = s[k];
+        if (!((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+              c == '_' || c == '-')) {
+            return false;
+        }
+    }
+    return k >= min_len;
+}
+
+int ga_config_check(const ga_config_t *cfg, char *err, size_t err_len)
+{
+    uint32_t nodes = ga_config_nodes(cfg);
+    uint64_t sum = (uint64_t)cfg->elite + cfg->crossover + cfg->mutation;
+    ga_counts_t c;
+    if (cfg->subnodes != GNP_SUBNODES) {
+        set_err(err, err_len, "network.subnodes = %u, but this build has GNP_SUBNODES = %d",
+                cfg->subnodes, GNP_SUBNODES);
+        return -1;
+    }
+    if (cfg->connections != GNP_CONNECTIONS) {
+        set_err(err, err_len,
+                "network.connections = %u, but this build has GNP_CONNECTIONS = %d",
+                cfg->connections, GNP_CONNECTIONS);
+        return -1;
+    }
+    if (nodes > GNP_MAX_NODES) {
+        set_err(err, err_len,
+                "network.judgment_nodes + network.processing_nodes + 1 = %u is more than the "
+                "build's GNP_MAX_NODES = %d",
+                nodes, GNP_MAX_NODES);
+        return -1;
+    }
+    if (sum == 0) {
+        set_err(err, err_len, "ga.elite + ga.crossover + ga.mutation is 0");
+        return -1;
+    }
+    if (sum == cfg->population && cfg->crossover % 2 != 0) {
+        set_err(err, err_len, "ga.crossover = %u must be even (children come in pairs)",
+                cfg->crossover);
+        return -1;
+    }
+    c = ga_config_counts(cfg);
+    if (c.elite + c.crossover + c.mutation != cfg->population) {
+        set_err(err, err_len, "ga.elite/crossover/mutation do not fit ga.population = %u",
+                cfg->population);
+        return -1;
+    }
+    if (c.elite >= cfg->population) {
+        set_err(err, err_len, "ga.elite leaves no offspring in a population of %u",
+                cfg->population);
+        return -1;
+    }
+    if (cfg->tournament > cfg->population) {
+        set_err(err, err_len, "ga.tournament = %u is larger than ga.population = %u",
+                cfg->tournament, cfg->population);
+        return -1;
+    }
+    if (!valid_name(cfg->name, 1)) {
+        set_err(err, err_len, "run.name = '%s': use 1..63 of A-Z a-z 0-9 _ -", cfg->name);
+        return -1;
+    }
+    if (!valid_name(cfg->case_name, 0)) {
+        set_err(err, err_len, "run.case = '%s': use 0..15 of A-Z a-z 0-9 _ -", cfg->case_name);
+        return -1;
+    }
+    if (cfg->arena[0] == '\0') {
+        set_err(err, err_len, "episode.arena is empty");
+        return -1;
+    }
+    if (cfg->start[0] == '\0') {
+        set_err(err, err_len, "episode.start is empty");
+        return -1;
+    }
+    return 0;
+}
+
+gnp_p15_t ga_p15_from_real(double x)
+{
+    double r = floor(x * (double)GNP_P15_ONE + 0.5);
+    if (r < 0) {
+        r = 0;
+    }
+    if (r > GNP_P15_ONE) {
+        r = GNP_P15_ONE;
+    }
+    return (gnp_p15_t)r;
+}
+
+gnp_learning_t ga_config_learning(const ga_config_t *cfg)
+{
+    gnp_learning_t l;
+    memset(&l, 0, sizeof l);
+    l.epsilon = ga_p15_from_real(cfg->epsilon);
+    l.alpha = ga_p15_from_real(cfg->alpha);
+    l.gamma = ga_p15_from_real(cfg->gamma);
+    switch (cfg->method) {
+    case GA_METHOD_TSRL:
+        l.learning = true;
+        l.fixed_stages = 0;
+        break;
+    case GA_METHOD_RL:
+        l.learning = true;
+        l.fixed_stages = GNP_FIX_CONNECTION;
+        break;
+    case GA_METHOD_GNP:
+        l.learning = false;
+        l.fixed_stages = GNP_FIX_SUBNODE | GNP_FIX_CONNECTION;
+        break;
+    }
+    return l;
+}
+
+/* %.17g round-trips every double; shorter forms are used when exact. */
+static void format_real(char *buf, size_t len, double v)
+{
+    int prec;
+    for (prec = 1; prec <= 17; prec++) {
+        snprintf(buf, len, "%.*g", prec, v);
+        if (strtod(buf, NULL) == v) {
+            return;
+        }
+    }
+}
+
+int ga_config_write(const ga_config_t *cfg, FILE *out)
+{
+    const char *section = "";
+    size_t k;
+    ga_counts_t c = ga_config_counts(cfg);
+    gnp_learning_t l = ga_config_learning(cfg);
+    fprintf(out, "; Effective configuration of a gnp train run (every setting; comments say "
+                 "what each means).\n");
+    for (k = 0; k < N_SETTINGS; k++) {
+        const setting_t *s = &settings[k];
+        const char *p = (const char *)cfg + s->offset;
+        char value[GA_PATH_MAX + 32];
+        if (strcmp(section, s->section) != 0) {
+            section = s->section;
+            fprintf(out, "\n[%s]\n", section);
+        }
+        switch (s->type) {
+        case T_U32:
+            snprintf(value, sizeof value, "%" PRIu32, *(const uint32_t *)(const void *)p);
+            break;
+        case T_U64:
+            snprintf(value, sizeof value, "%" PRIu64, *(const uint64_t *)(const void *)p);
+            break;
+        case T_REAL:
+            format_real(value, sizeof value, *(const double *)(const void *)p);
+            break;
+        case T_BOOL:
+            snprintf(value, sizeof value, "%s", *(const bool *)(const void *)p ? "true" : "false");
+            break;
+        case T_ENUM:
+            snprintf(value, sizeof value, "%s", s->names[*(const int *)(const void *)p]);
+            break;
+        case T_STRING:
+            snprintf(value, sizeof value, "%s", p);
+            break;
+        }
+        fprintf(out, "; %s\n%s = %s\n", s->help, s->key, value);
+    }
+    fprintf(out, "\n; Computed from the settings above (ignored when this file is read back).\n"
+                 "[derived]\n");
+    fprintf(out, "nodes = %u\n", ga_config_nodes(cfg));
+    fprintf(out, "elite = %u\ncrossover = %u\nmutation = %u\n", c.elite, c.crossover,
+            c.mutation);
+    fprintf(out, "; the core's fixed-point rates: p15 = round(x * 32768)\n");
+    fprintf(out, "epsilon_p15 = %u\nalpha_p15 = %u\ngamma_p15 = %u\n", l.epsilon, l.alpha,
+            l.gamma);
+    fprintf(out, "learning = %s\nfixed_stages = %u\n", l.learning ? "true" : "false",
+            l.fixed_stages);
+    fprintf(out, "subnodes_build = %d\nconnections_build = %d\nmax_nodes_build = %d\n",
+            GNP_SUBNODES, GNP_CONNECTIONS, GNP_MAX_NODES);
+    return ferror(out) ? -1 : 0;
+}
+
+size_t ga_config_setting_count(void)
+{
+    return N_SETTINGS;
+}
+
+const char *ga_config_setting_name(size_t k, char *buf, size_t len)
+{
+    if (k >= N_SETTINGS) {
+        return NULL;
+    }
+    snprintf(buf, len, "%s.%s", settings[k].section, settings[k].key);
+    return buf;
+}
+
+const char *ga_config_setting_help(size_t k)
+{
+    return k < N_SETTINGS ? settings[k].help : NULL;
+}
+
+cJSON *ga_config_to_cjson(const ga_config_t *cfg)
+{
+    cJSON *root = cJSON_CreateObject();
+    cJSON *sec = NULL, *derived;
+    const char *section = "";
+    size_t k;
+    ga_counts_t c = ga_config_counts(cfg);
+    gnp_learning_t l = ga_config_learning(cfg);
+    if (root == NULL) {
+        return NULL;
+    }
+    for (k = 0; k < N_SETTINGS; k++) {
+        const setting_t *s = &settings[k];
+        const char *p = (const char *)cfg + s->offset;
+        cJSON *v = NULL;
+        if (strcmp(section, s->section) != 0) {
+            section = s->section;
+            sec = cJSON_AddObjectToObject(root, section);
+            if (sec == NULL) {
+                cJSON_Delete(root);
+                return NULL;
+            }
+        }
+        switch (s->type) {
+        case T_U32:
+            v = cJSON_CreateNumber(*(const uint32_t *)(const void *)p);
+            break;
+        case T_U64: {
+            /* Exact in a double up to 2^53, the setting's range. */
+            v = cJSON_CreateNumber((double)*(const uint64_t *)(const void *)p);
+            break;
+        }
+        case T_REAL:
+            v = cJSON_CreateNumber(*(const double *)(const void *)p);
+            break;
+        case T_BOOL:
+            v = cJSON_CreateBool(*(const bool *)(const void *)p);
+            break;
+        case T_ENUM:
+            v = cJSON_CreateString(s->names[*(const int *)(const void *)p]);
+            break;
+        case T_STRING:
+            v = cJSON_CreateString(p);
+            break;
+        }
+        if (v == NULL || !cJSON_AddItemToObject(sec, s->key, v)) {
+            cJSON_Delete(v);
+            cJSON_Delete(root);
+            return NULL;
+        }
+    }
+    derived = cJSON_AddObjectToObject(root, "derived");
+    if (derived == NULL || cJSON_AddNumberToObject(derived, "nodes", ga_config_nodes(cfg)) == NULL ||
+        cJSON_AddNumberToObject(derived, "elite", c.elite) == NULL ||
+        cJSON_AddNumberToObject(derived, "crossover", c.crossover) == NULL ||
+        cJSON_AddNumberToObject(derived, "mutation", c.mutation) == NULL ||
+        cJSON_AddNumberToObject(derived, "epsilon_p15", l.epsilon) == NULL ||
+        cJSON_AddNumberToObject(derived, "alpha_p15", l.alpha) == NULL ||
+        cJSON_AddNumberToObject(derived, "gamma_p15", l.gamma) == NULL ||
+        cJSON_AddBoolToObject(derived, "learning", l.learning) == NULL ||
+        cJSON_AddNumberToObject(derived, "fixed_stages", l.fixed_stages) == NULL) {
+        cJSON_Delete(root);
+        return NULL;
+    }
+    return root;
+}

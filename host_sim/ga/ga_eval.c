@@ -1,0 +1,205 @@
+/* ga_eval.c - a generation's evaluations on the simulator's thread pool
+ * (see ga_eval.h). */
+#include "ga/ga_eval.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ga/ga_rand.h"
+#include "sim/sim_arena.h"
+#include "sim/sim_batch.h"
+#include "sim/sim_episode.h"
+
+struct ga_evaluator {
+    ga_config_t cfg;
+    gnp_learning_t learn;
+    sim_arena_t *arena;
+    int random_start;          /* draw a start per trial */
+    sim_pose_t start;          /* otherwise this one */
+    sim_pool_t *pool;
+    sim_job_t *jobs;           /* capacity population * trials */
+    gnp_agent_t *agents;       /* capacity population: trial 0's agents */
+    uint32_t *job_individual;  /* which individual each job belongs to */
+    size_t capacity;
+};
+
+ga_evaluator_t *ga_evaluator_new(const ga_config_t *cfg, uint32_t threads, char *err,
+                                 size_t err_len)
+{
+    ga_evaluator_t *ev = calloc(1, sizeof *ev);
+    if (ev == NULL) {
+        snprintf(err, err_len, "out of memory");
+        return NULL;
+    }
+    ev->cfg = *cfg;
+    ev->learn = ga_config_learning(cfg);
+    ev->arena = malloc(sizeof *ev->arena);
+    if (ev->arena == NULL) {
+        snprintf(err, err_len, "out of memory");
+        ga_evaluator_free(ev);
+        return NULL;
+    }
+    if (sim_arena_load(ev->arena, cfg->arena, err, err_len) != 0) {
+        ga_evaluator_free(ev);
+        return NULL;
+    }
+    if (strcmp(cfg->start, "random") == 0) {
+        ev->random_start = 1;
+    } else if (strcmp(cfg->start, "first") == 0) {
+        ev->start = ev->arena->start[0].pose;
+    } else {
+        const sim_start_t *s = sim_arena_find_start(ev->arena, cfg->start);
+        if (s == NULL) {
+            snprintf(err, err_len, "episode.start = %s: %s has no start pose of that name",
+                     cfg->start, cfg->arena);
+            ga_evaluator_free(ev);
+            return NULL;
+        }
+        ev->start = s->pose;
+    }
+    ev->capacity = (size_t)cfg->population * cfg->trials;
+    ev->jobs = calloc(ev->capacity, sizeof *ev->jobs);
+    ev->agents = calloc(cfg->population, sizeof *ev->agents);
+    ev->job_individual = calloc(ev->capacity, sizeof *ev->job_individual);
+    ev->pool = sim_pool_create(ev->arena, threads);
+    if (ev->jobs == NULL || ev->agents == NULL || ev->job_individual == NULL ||
+        ev->pool == NULL) {
+        snprintf(err, err_len, "out of memory or cannot start %u threads", threads);
+        ga_evaluator_free(ev);
+        return NULL;
+    }
+    return ev;
+}
+
+void ga_evaluator_free(ga_evaluator_t *ev)
+{
+    if (ev == NULL) {
+        return;
+    }
+    if (ev->pool != NULL) {
+        sim_pool_destroy(ev->pool);
+    }
+    free(ev->jobs);
+    free(ev->agents);
+    free(ev->job_individual);
+    free(ev->arena);
+    free(ev);
+}
+
+uint32_t ga_evaluator_threads(const ga_evaluator_t *ev)
+{
+    return sim_pool_threads(ev->pool);
+}
+
+/* The episode of trial t of the individual evaluated as (gen, index). */
+static void make_episode(const ga_evaluator_t *ev, const gnp_genome_t *genome, uint32_t gen,
+                         uint32_t index, uint32_t trial, sim_episode_t *ep)
+{
+    *ep = sim_episode_default();
+    ep->genome = genome;
+    ep->learn = ev->learn;
+    ep->steps = ev->cfg.steps;
+    ep->noise_sigma = ev->cfg.sensor_noise;
+    ep->seed = ga_seed_mix(ev->cfg.seed, gen, index, trial);
+    if (ev->random_start) {
+        /* A stream of its own, so the start does not correlate with the
+         * simulator's use of the seed. */
+        uint64_t h = ga_mix64(ep->seed ^ 0x5374617274506f73ull); /* "StartPos" */
+        ep->start = ev->arena->start[h % ev->arena->n_starts].pose;
+    } else {
+        ep->start = ev->start;
+    }
+}
+
+static int job_error(const sim_job_t *job, uint32_t individual, char *err, size_t err_len)
+{
+    switch (job->status) {
+    case SIM_EPISODE_OK:
+        return 0;
+    case SIM_EPISODE_BAD_GENOME:
+        snprintf(err, err_len, "individual %u: genome rejected by the core: node %u sub %u: %s",
+                 individual, job->fault.node, job->fault.sub, gnp_status_name(job->fault.status));
+        break;
+    case SIM_EPISODE_BAD_START:
+        snprintf(err, err_len, "individual %u: the start pose is not free in the arena",
+                 individual);
+        break;
+    default:
+        snprintf(err, err_len, "individual %u: episode failed (status %d)", individual,
+                 (int)job->status);
+        break;
+    }
+    return -1;
+}
+
+int ga_evaluate_population(ga_evaluator_t *ev, ga_population_t *pop, uint32_t gen,
+                           uint64_t *trials, uint64_t *steps, char *err, size_t err_len)
+{
+    size_t n = 0, j;
+    uint32_t k, t;
+    if ((size_t)pop->size * ev->cfg.trials > ev->capacity || pop->size > ev->cfg.population) {
+        snprintf(err, err_len, "population of %u is larger than the evaluator's", pop->size);
+        return -1;
+    }
+    for (k = 0; k < pop->size; k++) {
+        ga_individual_t *ind = &pop->ind[k];
+        if (ind->evaluated) {
+            continue;
+        }
+        ind->eval_gen = gen;
+        ind->eval_index = k;
+        for (t = 0; t < ev->cfg.trials; t++) {
+            sim_job_t *job = &ev->jobs[n];
+            memset(job, 0, sizeof *job);
+            make_episode(ev, &ind->genome, gen, k, t, &job->episode);
+            job->agent = t == 0 ? &ev->agents[k] : NULL;
+            ev->job_individual[n] = k;
+            n++;
+        }
+    }
+    sim_pool_run(ev->pool, ev->jobs, n);
+    *trials = n;
+    *steps = 0;
+    /* Fitness sums in job order (individual, then trial): the same order
+     * whatever thread ran what. */
+    for (j = 0; j < n; j++) {
+        const sim_job_t *job = &ev->jobs[j];
+        ga_individual_t *ind = &pop->ind[ev->job_individual[j]];
+        if (job_error(job, ev->job_individual[j], err, err_len) != 0) {
+            return -1;
+        }
+        *steps += job->result.steps;
+        if (job->agent != NULL) {
+            ind->fitness = 0.0;
+            ind->learned = ind->genome;
+            gnp_agent_store_q(job->agent, &ind->learned);
+            ind->learned.checksum = gnp_genome_checksum(&ind->learned);
+        }
+        ind->fitness += job->result.fitness;
+        if (j + 1 == n || ev->job_individual[j + 1] != ev->job_individual[j]) {
+            ind->fitness /= (double)ev->cfg.trials;
+            ind->evaluated = 1;
+        }
+    }
+    return 0;
+}
+
+int ga_remeasure(ga_evaluator_t *ev, const ga_individual_t *ind, double *fitness, char *err,
+                 size_t err_len)
+{
+    uint32_t t;
+    double sum = 0.0;
+    for (t = 0; t < ev->cfg.trials; t++) {
+        sim_job_t job;
+        memset(&job, 0, sizeof job);
+        make_episode(ev, &ind->genome, ind->eval_gen, ind->eval_index, t, &job.episode);
+        sim_pool_run(ev->pool, &job, 1);
+        if (job_error(&job, ind->eval_index, err, err_len) != 0) {
+            return -1;
+        }
+        sum += job.result.fitness;
+    }
+    *fitness = sum / (double)ev->cfg.trials;
+    return 0;
+}

@@ -1,0 +1,50 @@
+/*
+ * ga_eval.h - evaluating a generation: each unevaluated individual runs
+ * cfg->trials trials of cfg->steps robot steps in the training arena,
+ * learning on-line with the run's learning parameters, with Gaussian
+ * sensor noise.  Trial t of individual k in generation g uses the seed
+ * ga_seed_mix(run seed, g, k, t) (ga_rand.h) for the episode (agent PRNG,
+ * noise, start pose as the simulator derives them from it), so the result
+ * is the same whatever the number of threads.
+ *
+ * Each trial starts from the individual's born genome; fitness is the mean
+ * over its trials of the mean reward per step (paper, eq. 8); the learned
+ * genome is the born one with the Q values the agent ended trial 0 with
+ * (gnp_agent_store_q).
+ *
+ * Jobs run on the simulator's batch evaluator (host_sim/sim), T threads.
+ */
+#ifndef GA_EVAL_H
+#define GA_EVAL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "ga/ga_config.h"
+#include "ga/ga_population.h"
+
+typedef struct ga_evaluator ga_evaluator_t;
+
+/* Load the arena and set up threads (0 = all online cores).  Returns NULL
+ * with err naming the arena file or the problem. */
+ga_evaluator_t *ga_evaluator_new(const ga_config_t *cfg, uint32_t threads, char *err,
+                                 size_t err_len);
+void ga_evaluator_free(ga_evaluator_t *ev);
+
+/* Threads actually used. */
+uint32_t ga_evaluator_threads(const ga_evaluator_t *ev);
+
+/*
+ * Evaluate every individual of pop with evaluated == 0 as generation gen;
+ * sets fitness, learned, evaluated, eval_gen, eval_index.  *trials and
+ * *steps receive the trials and robot steps run.  Returns 0 or -1 with err.
+ */
+int ga_evaluate_population(ga_evaluator_t *ev, ga_population_t *pop, uint32_t gen,
+                           uint64_t *trials, uint64_t *steps, char *err, size_t err_len);
+
+/* Re-run one individual's trials with its recorded seeds (eval_gen,
+ * eval_index) from its born genome: the fitness it was given, exactly. */
+int ga_remeasure(ga_evaluator_t *ev, const ga_individual_t *ind, double *fitness, char *err,
+                 size_t err_len);
+
+#endif /* GA_EVAL_H */

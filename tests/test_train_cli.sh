@@ -1,0 +1,51 @@
+#!/bin/sh
+# Bad flags, bad configuration files and a run directory in the way: exit
+# status 2, a message that names the flag / file:line / key, and nothing
+# written or overwritten.
+set -u
+gnp=${B:-build}/gnp
+dir=${TMPDIR:-/tmp}/gnp_train_cli_$$
+trap 'rm -rf "$dir"' EXIT
+fail() { echo "test_train_cli: $*" >&2; exit 1; }
+mkdir -p "$dir"
+
+# expect_bad "what the message must contain" args...
+expect_bad() {
+    want=$1
+    shift
+    "$gnp" train --quiet "$@" >"$dir/out" 2>"$dir/err"
+    rc=$?
+    [ $rc -eq 2 ] || fail "gnp train $*: status $rc, expected 2 ($(cat "$dir/err"))"
+    grep -qF -- "$want" "$dir/err" || fail "gnp train $*: message '$(cat "$dir/err")' lacks '$want'"
+}
+
+"$gnp" train --help | grep -q "ga.tournament" || fail "--help does not list the settings"
+
+expect_bad "--bogus" --bogus
+expect_bad "--threads: 'x'" --threads x --run "$dir/r"
+expect_bad "--generations" --preset tiny --generations 0 --run "$dir/r"
+expect_bad "ga.population" --preset tiny --population 1 --run "$dir/r"
+expect_bad "unknown setting" --preset tiny --set ga.nonsense=3 --run "$dir/r"
+expect_bad "configs/nosuch.ini" --preset nosuch --run "$dir/r"
+expect_bad "unexpected argument" --preset tiny extra --run "$dir/r"
+expect_bad "--resume needs --run" --resume
+expect_bad "would change the run" --resume --run "$dir/r" --seed 3
+
+printf '[ga]\npc = 0.1\npm = 1.5\n' > "$dir/bad.ini"
+expect_bad "$dir/bad.ini:3: [ga] pm" --config "$dir/bad.ini" --run "$dir/r"
+printf '[episode]\narena = %s/missing.arena\n' "$dir" > "$dir/arena.ini"
+expect_bad "missing.arena" --config "$dir/arena.ini" --run "$dir/r"
+printf '[ga]\npopulation = 5\ntournament = 7\n' > "$dir/tour.ini"
+expect_bad "ga.tournament" --config "$dir/tour.ini" --run "$dir/r"
+[ ! -e "$dir/r" ] || fail "a refused run created its run directory"
+
+# A finished run is not overwritten, by mistake or by another preset.
+"$gnp" train --preset tiny --quiet --generations 2 --run "$dir/done" >/dev/null || fail "tiny run failed"
+sum=$(cat "$dir/done"/* | cksum)
+expect_bad "not empty" --preset tiny --run "$dir/done"
+expect_bad "/config.ini: cannot open" --resume --run "$dir/nothing-here"
+[ "$(cat "$dir/done"/* | cksum)" = "$sum" ] || fail "a refused run changed the run directory"
+# --force starts it again.
+"$gnp" train --preset tiny --quiet --generations 2 --force --run "$dir/done" >/dev/null ||
+    fail "--force failed"
+echo "test_train_cli: ok"
