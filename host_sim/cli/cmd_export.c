@@ -10,6 +10,7 @@
 
 #include "cli/cli.h"
 #include "io/io_export.h"
+#include "io/io_file.h"
 #include "io/io_genome.h"
 
 /* Where exported headers go unless -o says otherwise (DESIGN.md layout). */
@@ -44,6 +45,7 @@ int cmd_export(int argc, char **argv)
     char err[512];
     io_genome_meta_t meta;
     gnp_genome_t g;
+    char *text;
     int c, rc;
 
     optind = 1;
@@ -103,19 +105,16 @@ int cmd_export(int argc, char **argv)
         snprintf(default_path, sizeof default_path, "%s/%s.h", EXPORT_DEFAULT_DIR, meta.name);
         out_path = default_path;
     }
-    {
-        /* Header generation can still reject the metadata (a fitness too
-         * large for the ppm macro): that is bad input, not an I/O error. */
-        char *text = io_export_header_text(&g, &meta, in_path, err, sizeof err);
-        if (text == NULL) {
-            fprintf(stderr, "gnp export: %s: %s\n", in_path, err);
-            io_genome_meta_free(&meta);
-            return CLI_BAD_INPUT;
-        }
-        free(text);
-    }
-    rc = io_export_header(out_path, &g, &meta, in_path, err, sizeof err);
+    /* Header generation can still reject the metadata (a fitness too large
+     * for the ppm macro): that is bad input, not an I/O error. */
+    text = io_export_header_text(&g, &meta, in_path, err, sizeof err);
     io_genome_meta_free(&meta);
+    if (text == NULL) {
+        fprintf(stderr, "gnp export: %s: %s\n", in_path, err);
+        return CLI_BAD_INPUT;
+    }
+    rc = io_file_write_atomic(out_path, text, strlen(text), err, sizeof err);
+    free(text);
     if (rc != 0) {
         fprintf(stderr, "gnp export: %s\n", err);
         return CLI_FAILED;
