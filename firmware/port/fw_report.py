@@ -1,0 +1,210 @@
+#!/usr/bin/python3
+"""fw_report.py - size, worst-case stack and budget check of a firmware image.
+
+Usage (make firmware runs it; paths as the Makefile passes them):
+
+  fw_report.py --name NAME --elf IMAGE.elf --size arm-none-eabi-size
+               --nm arm-none-eabi-nm [--flash-budget B] [--ram-budget B]
+               [--flash-goal B] [--ram-goal B]
+               [--indirect CALLER=F1,F2 ...] CI_FILE...
+
+Sizes come from `size -A` of the linked image: flash = the end of the last
+section loaded into flash (vectors, any gap, text, rodata, .data's initial
+values); RAM = .data + .bss + the worst-case stack.
+
+The worst-case stack is the deepest path of the static call graph that GCC
+writes with -fcallgraph-info=su (one .ci file per object, VCG text), each
+function weighted by its -fstack-usage frame, from Reset_Handler; plus, on
+top of the deepest point, one exception frame (32 bytes, 8-byte aligned:
+ARMv6-M/ARMv7-M push 8 words, +4 for alignment) and the fault handler's own
+path, since a fault can strike anywhere.  libgcc's helper routines (division
+on Cortex-M0) have no .ci file; they are leaves using at most
+LIBGCC_LEAF_BYTES, added once when the image links any.  Recursion, a
+dynamic frame, an unknown callee or an unresolved indirect call fail the
+report: then the bound would be a guess.  Indirect calls are resolved with
+--indirect CALLER=TARGETS (the image's callbacks; a caller mapped to nothing,
+CALLER=, is declared never to call through its pointer in this image).
+
+Exit status: 0 within budget, 1 over budget or analysis impossible, 2 bad
+arguments.
+"""
+import argparse
+import re
+import subprocess
+import sys
+
+EXCEPTION_FRAME_BYTES = 32 + 4
+LIBGCC_LEAF_BYTES = 32
+ROOT = "Reset_Handler"
+FAULT_ROOT = "Fault_Handler"
+
+NODE_RE = re.compile(r'node: \{ title: "([^"]+)" label: "([^"]*)"(.*)\}')
+EDGE_RE = re.compile(r'edge: \{ sourcename: "([^"]+)" targetname: "([^"]+)"')
+FRAME_RE = re.compile(r"\\n(\d+) bytes \(([a-z,]+)\)$")
+
+
+class ReportError(Exception):
+    pass
+
+
+def short(title):
+    """A static function's title is "path:name"; show the name."""
+    return title.rsplit(":", 1)[-1]
+
+
+def load_graph(ci_files):
+    frames = {}  # title -> bytes (defined functions only)
+    kinds = {}
+    edges = {}
+    for path in ci_files:
+        try:
+            text = open(path, encoding="utf-8").read()
+        except OSError as e:
+            raise ReportError(f"{path}: {e.strerror}")
+        for line in text.splitlines():
+            m = NODE_RE.match(line)
+            if m:
+                title, label = m.group(1), m.group(2)
+                f = FRAME_RE.search(label)
+                if f:
+                    frames[title] = int(f.group(1))
+                    kinds[title] = f.group(2)
+                    edges.setdefault(title, [])
+                continue
+            m = EDGE_RE.match(line)
+            if m:
+                edges.setdefault(m.group(1), []).append(m.group(2))
+    for title, kind in kinds.items():
+        if kind != "static":
+            raise ReportError(f"{short(title)}: {kind} stack frame, no static bound")
+    return frames, edges
+
+
+def worst_path(root, frames, edges, indirect, libgcc, linked):
+    """Deepest (bytes, [chain]) from root; raises on recursion or unknowns."""
+    memo = {}
+
+    def visit(fn, stack):
+        if fn in memo:
+            return memo[fn]
+        if fn in stack:
+            chain = " -> ".join(short(f) for f in stack[stack.index(fn):] + [fn])
+            raise ReportError(f"recursion, stack unbounded: {chain}")
+        if fn not in frames:
+            if fn.startswith("__") and fn in libgcc:
+                return (LIBGCC_LEAF_BYTES, [fn + " (libgcc)"])
+            if fn.startswith("__") and fn not in linked:
+                # A helper call GCC planned, then optimised away: not in the image.
+                return (0, [])
+            raise ReportError(f"no stack information for {short(fn)} (called from {short(stack[-1])})")
+        best = (0, [])
+        for callee in edges.get(fn, []):
+            if callee == "__indirect_call":
+                if short(fn) not in indirect:
+                    raise ReportError(f"{short(fn)} calls through a pointer: pass --indirect {short(fn)}=TARGETS")
+                targets = indirect[short(fn)]
+            else:
+                targets = [callee]
+            for t in targets:
+                sub = visit(t, stack + [fn])
+                if sub[0] > best[0]:
+                    best = sub
+        memo[fn] = (frames[fn] + best[0], [f"{short(fn)} ({frames[fn]})"] + best[1])
+        return memo[fn]
+
+    return visit(root, [])
+
+
+def section_sizes(size_tool, elf):
+    out = subprocess.run([size_tool, "-A", "-d", elf], check=True, capture_output=True, text=True).stdout
+    secs = {}
+    for line in out.splitlines():
+        parts = line.split()
+        if len(parts) == 3 and parts[1].isdigit() and parts[2].isdigit():
+            secs[parts[0]] = (int(parts[1]), int(parts[2]))
+    return secs
+
+
+def symbols(nm_tool, elf):
+    out = subprocess.run([nm_tool, elf], check=True, capture_output=True, text=True).stdout
+    syms = {}
+    for line in out.splitlines():
+        parts = line.split()
+        if len(parts) == 3:
+            syms[parts[2]] = int(parts[0], 16)
+    return syms
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--name", required=True)
+    ap.add_argument("--elf", required=True)
+    ap.add_argument("--size", required=True)
+    ap.add_argument("--nm", required=True)
+    ap.add_argument("--flash-budget", type=int)
+    ap.add_argument("--ram-budget", type=int)
+    ap.add_argument("--flash-goal", type=int)
+    ap.add_argument("--ram-goal", type=int)
+    ap.add_argument("--indirect", action="append", default=[])
+    ap.add_argument("ci", nargs="+")
+    args = ap.parse_args()
+
+    indirect = {}
+    for spec in args.indirect:
+        if "=" not in spec:
+            print(f"fw_report: --indirect {spec}: expected CALLER=F1,F2", file=sys.stderr)
+            return 2
+        caller, targets = spec.split("=", 1)
+        indirect[caller] = [t for t in targets.split(",") if t]
+
+    try:
+        secs = section_sizes(args.size, args.elf)
+        syms = symbols(args.nm, args.elf)
+        frames, edges = load_graph(args.ci)
+        # Only libgcc is linked besides our own objects, so any other "__"
+        # routine of the image is one of its helpers.
+        libgcc = {s for s in syms if s.startswith("__") and s not in frames}
+        main_bytes, main_chain = worst_path(ROOT, frames, edges, indirect, libgcc, syms)
+        fault_bytes, fault_chain = worst_path(FAULT_ROOT, frames, edges, indirect, libgcc, syms)
+    except (ReportError, subprocess.CalledProcessError) as e:
+        print(f"fw_report: {args.name}: {e}", file=sys.stderr)
+        return 1
+
+    text = secs.get(".text", (0, 0))[0] + secs.get(".vectors", (0, 0))[0] + secs.get(".flash_config", (0, 0))[0] \
+        + secs.get(".ARM.exidx", (0, 0))[0]
+    data = secs.get(".data", (0, 0))[0]
+    bss = secs.get(".bss", (0, 0))[0]
+    reserve = secs.get(".stack", (0, 0))[0]
+    # Flash: from address 0 to the end of the last loaded byte (.data's image follows .text).
+    flash_end = max(addr + size for name, (size, addr) in secs.items()
+                    if name in (".vectors", ".flash_config", ".text", ".ARM.exidx") and size > 0)
+    flash = flash_end + data
+    stack = main_bytes + EXCEPTION_FRAME_BYTES + fault_bytes
+    ram = data + bss + stack
+
+    print(f"{args.name}: text {text}, data {data}, bss {bss} bytes (+ {reserve} stack reserve)")
+    print(f"{args.name}: flash {flash} bytes (image end, any alignment gap included)")
+    print(f"{args.name}: worst-case stack {stack} bytes = {main_bytes} (call chain) + "
+          f"{EXCEPTION_FRAME_BYTES} (exception frame) + {fault_bytes} (fault handler)")
+    print(f"{args.name}:   chain: " + " -> ".join(main_chain))
+    print(f"{args.name}: RAM {ram} bytes = data + bss + worst-case stack")
+    status = 0
+    if stack > reserve:
+        print(f"{args.name}: FAIL: worst-case stack {stack} exceeds the {reserve}-byte reserve of the linker script",
+              file=sys.stderr)
+        status = 1
+    for what, value, budget, goal in (("flash", flash, args.flash_budget, args.flash_goal),
+                                      ("RAM", ram, args.ram_budget, args.ram_goal)):
+        if budget is not None:
+            verdict = "ok" if value <= budget else "OVER BUDGET"
+            line = f"{args.name}: {what} {value} / budget {budget}: {verdict}"
+            if goal is not None:
+                line += f"; goal {goal}: {'met' if value <= goal else 'missed'}"
+            print(line)
+            if value > budget:
+                status = 1
+    return status
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,95 @@
+/* gnp_semihost.c - raw semihosting calls (see gnp_semihost.h). */
+#include "gnp_semihost.h"
+
+#define SYS_OPEN 0x01u
+#define SYS_CLOSE 0x02u
+#define SYS_WRITE0 0x04u
+#define SYS_WRITE 0x05u
+#define SYS_READ 0x06u
+#define SYS_FLEN 0x0Cu
+#define SYS_GET_CMDLINE 0x15u
+#define SYS_EXIT_EXTENDED 0x20u
+#define ADP_STOPPED_APPLICATION_EXIT 0x20026u
+
+/* The host reads and writes the block behind r1, hence the memory clobber. */
+static uint32_t semihost(uint32_t op, const void *arg)
+{
+    register uint32_t r0 __asm__("r0") = op;
+    register const void *r1 __asm__("r1") = arg;
+    __asm__ volatile("bkpt 0xAB" : "+r"(r0) : "r"(r1) : "memory");
+    return r0;
+}
+
+static uint32_t length(const char *s)
+{
+    uint32_t n = 0;
+    while (s[n] != '\0') {
+        n++;
+    }
+    return n;
+}
+
+int32_t gnp_sh_open(const char *path, uint32_t mode)
+{
+    uint32_t block[3];
+    block[0] = (uint32_t)path;
+    block[1] = mode;
+    block[2] = length(path);
+    return (int32_t)semihost(SYS_OPEN, block);
+}
+
+int gnp_sh_close(int32_t fd)
+{
+    uint32_t block[1];
+    block[0] = (uint32_t)fd;
+    return semihost(SYS_CLOSE, block) == 0u ? 0 : -1;
+}
+
+int gnp_sh_read(int32_t fd, uint8_t *buf, uint32_t n)
+{
+    uint32_t block[3];
+    block[0] = (uint32_t)fd;
+    block[1] = (uint32_t)buf;
+    block[2] = n;
+    return semihost(SYS_READ, block) == 0u ? 0 : -1;
+}
+
+int gnp_sh_write(int32_t fd, const uint8_t *buf, uint32_t n)
+{
+    uint32_t block[3];
+    block[0] = (uint32_t)fd;
+    block[1] = (uint32_t)buf;
+    block[2] = n;
+    return semihost(SYS_WRITE, block) == 0u ? 0 : -1;
+}
+
+int32_t gnp_sh_flen(int32_t fd)
+{
+    uint32_t block[1];
+    block[0] = (uint32_t)fd;
+    return (int32_t)semihost(SYS_FLEN, block);
+}
+
+int gnp_sh_cmdline(char *buf, uint32_t size)
+{
+    uint32_t block[2];
+    block[0] = (uint32_t)buf;
+    block[1] = size;
+    return semihost(SYS_GET_CMDLINE, block) == 0u ? 0 : -1;
+}
+
+void gnp_sh_puts(const char *s)
+{
+    (void)semihost(SYS_WRITE0, s);
+}
+
+void gnp_sh_exit(uint32_t code)
+{
+    uint32_t block[2];
+    block[0] = ADP_STOPPED_APPLICATION_EXIT;
+    block[1] = code;
+    (void)semihost(SYS_EXIT_EXTENDED, block);
+    for (;;) {
+        /* not reached under QEMU; on a board without a debugger, stay here */
+    }
+}

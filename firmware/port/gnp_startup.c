@@ -1,0 +1,69 @@
+/*
+ * gnp_startup.c - the minimal Cortex-M0/M0+/M3 start-up every image shares:
+ * the vector table and a reset handler that copies .data, zeroes .bss and
+ * calls main().  No C library: nothing runs before main() but this.
+ *
+ * The linker script (gnp_sections.ld, included by each target's script)
+ * provides the symbols below and places .vectors at the start of flash.
+ * Interrupts are not used by the control loop (the tick is polled, see
+ * gnp_port.h), so every exception but reset goes to gnp_fault_handler(),
+ * which each image defines: the robot stops its wheels, the emulator exits
+ * with GNP_EXIT_FAULT so that a crash fails a test instead of hanging it.
+ */
+#include <stdint.h>
+
+#include "gnp_port.h"
+
+extern uint32_t __data_load[];
+extern uint32_t __data_start[];
+extern uint32_t __data_end[];
+extern uint32_t __bss_start[];
+extern uint32_t __bss_end[];
+extern uint32_t __stack_top[];
+
+int main(void);
+void Reset_Handler(void);
+void Fault_Handler(void);
+
+void Reset_Handler(void)
+{
+    uint32_t *src = __data_load;
+    uint32_t *dst;
+    for (dst = __data_start; dst < __data_end; dst++) {
+        *dst = *src++;
+    }
+    for (dst = __bss_start; dst < __bss_end; dst++) {
+        *dst = 0u;
+    }
+    (void)main();
+    gnp_fault_handler();
+}
+
+void Fault_Handler(void)
+{
+    gnp_fault_handler();
+}
+
+/* 16 system exceptions + GNP_VECTOR_IRQS device interrupts (the robot's MCU
+ * has 32); entry 0 is the initial stack pointer.  None is enabled, so every
+ * entry but reset leads to the fault handler. */
+#ifndef GNP_VECTOR_IRQS
+#define GNP_VECTOR_IRQS 32
+#endif
+#define FAULT {.handler = Fault_Handler}
+#define FAULT4 FAULT, FAULT, FAULT, FAULT
+#define FAULT16 FAULT4, FAULT4, FAULT4, FAULT4
+
+typedef union {
+    void (*handler)(void);
+    uint32_t *stack;
+} gnp_vector_t;
+
+__attribute__((section(".vectors"), used)) const gnp_vector_t gnp_vectors[16 + GNP_VECTOR_IRQS] = {
+    {.stack = __stack_top}, {.handler = Reset_Handler}, FAULT4, FAULT4, FAULT4, FAULT, FAULT,
+#if GNP_VECTOR_IRQS == 32
+    FAULT16, FAULT16,
+#elif GNP_VECTOR_IRQS != 0
+#error "GNP_VECTOR_IRQS: 0 or 32"
+#endif
+};

@@ -1,0 +1,67 @@
+/*
+ * robot_main.c - the robot's firmware: boot check, then one control step
+ * per 100 ms tick, forever.  Board-independent: all hardware access is in
+ * the port (gnp_port.h; port_kl02.c for the robot target).
+ *
+ *   boot:  gnp_genome_verify (validate + checksum the export wrote)
+ *          fail -> wheels stopped, fault reported, controller never runs
+ *   tick:  sensors s(t) -> r(t-1) = eq. (7) of the speeds of step t-1 and
+ *          s(t), what the robot sees after moving with them -> gnp step
+ *          -> wheel speeds of step t
+ *
+ * Learning runs on board with the implementation-phase settings of the
+ * paper (eps 0.01, alpha 0.10, gamma 0.9), overridable with -D.
+ */
+#include <stddef.h>
+#include <stdint.h>
+
+#include "gnp/gnp_reward.h"
+#include "gnp_control.h"
+#include "gnp_genome_select.h"
+#include "gnp_port.h"
+
+#ifndef GNP_ROBOT_SEED
+#define GNP_ROBOT_SEED 1u
+#endif
+#ifndef GNP_ROBOT_EPSILON
+#define GNP_ROBOT_EPSILON GNP_P15_RATIO(1, 100)
+#endif
+#ifndef GNP_ROBOT_ALPHA
+#define GNP_ROBOT_ALPHA GNP_P15_RATIO(10, 100)
+#endif
+#ifndef GNP_ROBOT_GAMMA
+#define GNP_ROBOT_GAMMA GNP_P15_RATIO(9, 10)
+#endif
+
+int main(void)
+{
+    /* Static, not on the stack: the agent is most of the RAM, and the
+     * linker then accounts for it in .bss. */
+    static gnp_control_t ctl;
+    gnp_learning_t learn;
+    uint16_t sensors[GNP_SENSORS];
+    gnp_wheels_t wheels = {0, 0};
+
+    gnp_port_init();
+    learn.epsilon = GNP_ROBOT_EPSILON;
+    learn.alpha = GNP_ROBOT_ALPHA;
+    learn.gamma = GNP_ROBOT_GAMMA;
+    learn.learning = true;
+    learn.fixed_stages = 0;
+    if (gnp_control_boot(&ctl, &GNP_GENOME, &learn, GNP_ROBOT_SEED) != GNP_OK) {
+        gnp_port_fault(&ctl.fault);
+    }
+    for (;;) {
+        gnp_q12_t reward;
+        gnp_port_wait_tick();
+        gnp_port_read_sensors(sensors);
+        reward = gnp_reward_q12(sensors, wheels.right, wheels.left);
+        wheels = gnp_control_step(&ctl, sensors, reward);
+        gnp_port_set_wheels(wheels);
+    }
+}
+
+void gnp_fault_handler(void)
+{
+    gnp_port_fault(NULL);
+}

@@ -1,0 +1,198 @@
+#!/bin/sh
+# test_emu.sh - the firmware is bit-identical to the host (issue 6).
+#
+# For several traces (learning on and off, both training cases, extreme
+# rates, an ablation, an empty trace) and two genomes: replay on the host
+# (gnp replay) and in QEMU on microbit (Cortex-M0) and mps2-an385
+# (Cortex-M3), compare the result files byte for byte and check QEMU's exit
+# status.  Then the boot check: the same images with one byte of the genome
+# flipped in the ELF must report the genome as rejected and keep the wheels
+# at zero.  Then bad input must fail with the documented codes, and the
+# robot image must fit its budget.
+#
+# Needs (make emu-test builds them): $B/gnp, the replay images
+# $B/fw/{microbit,mps2}/t-emu-rand{1,2}/replay.elf, $B/fw/robot/t-emu-rand1,
+# the genome files $B/emu/genomes/emu-rand{1,2}.json.
+set -u
+B=${B:-build}
+QEMU=${QEMU:-qemu-system-arm}
+PYTHON=${PYTHON:-/usr/bin/python3}
+ROOT=$(pwd)
+GNP=$ROOT/$B/gnp
+# A replay of a few thousand steps takes well under a second; a hang or a
+# lock-up (semihosting off, a fault loop) fails here instead of stalling CI.
+QEMU_TIMEOUT=${QEMU_TIMEOUT:-30}
+dir=$(mktemp -d "${TMPDIR:-/tmp}/gnp_emu.XXXXXX")
+trap 'rm -rf "$dir"' EXIT
+failures=0
+checks=0
+fail() { echo "test_emu: FAIL: $*" >&2; failures=$((failures + 1)); }
+ok() { checks=$((checks + 1)); }
+
+machine_of() { case $1 in microbit) echo microbit ;; mps2) echo mps2-an385 ;; esac; }
+
+# run_qemu TARGET ELF TRACE RESULT: run in $dir (semihosting paths are
+# relative to QEMU's working directory); prints QEMU's exit status.
+run_qemu() {
+    (cd "$dir" && timeout "$QEMU_TIMEOUT" "$QEMU" -M "$(machine_of "$1")" -nographic \
+        -monitor none -serial none \
+        -semihosting-config "enable=on,target=native,arg=emu_replay,arg=$3,arg=$4" \
+        -kernel "$2" >"$dir/qemu.out" 2>&1)
+    echo $?
+}
+
+# trace NAME GENOME ARGS...: record a synthetic trace.
+trace() {
+    name=$1
+    genome=$2
+    shift 2
+    "$GNP" record --genome "$ROOT/$B/emu/genomes/$genome.json" --synthetic -o "$dir/$name.trace" "$@" ||
+        fail "gnp record $name"
+}
+
+# compare NAME GENOME: host replay vs both emulators, byte for byte.
+compare() {
+    name=$1
+    genome=$2
+    "$GNP" replay --genome "$ROOT/$B/emu/genomes/$genome.json" -o "$dir/$name.host" "$dir/$name.trace" ||
+        { fail "gnp replay $name"; return; }
+    for t in microbit mps2; do
+        rc=$(run_qemu $t "$ROOT/$B/fw/$t/t-$genome/replay.elf" "$name.trace" "$name.$t")
+        if [ "$rc" != 0 ]; then
+            fail "$name on $t: QEMU exit status $rc (0 expected): $(cat "$dir/qemu.out")"
+        elif ! cmp -s "$dir/$name.host" "$dir/$name.$t"; then
+            fail "$name on $t: result differs from the host's: $(cmp "$dir/$name.host" "$dir/$name.$t")"
+        else
+            ok
+        fi
+    done
+}
+
+# -- bit-identity --------------------------------------------------------------
+trace a-learn emu-rand1 --steps 3000 --seed 1
+trace a-nolearn emu-rand1 --steps 2000 --seed 2 --learning off
+trace b-learn emu-rand1 --steps 2000 --seed 3 --epsilon 0.15 --alpha 0.70
+trace extremes emu-rand1 --steps 1000 --seed 4 --epsilon 1 --alpha 1 --gamma 1
+trace ablation emu-rand1 --steps 1000 --seed 5 --fixed-stages 2
+trace empty emu-rand1 --steps 0 --seed 6
+trace other-genome emu-rand2 --steps 2000 --seed 7
+for n in a-learn a-nolearn b-learn extremes ablation empty; do
+    compare $n emu-rand1
+done
+compare other-genome emu-rand2
+
+# Learning must have moved the Q tables (else the comparison proves less).
+size_learn=$(wc -c <"$dir/a-learn.host")
+if [ "$size_learn" -ne $((24 + 3000 * 2 + 61 * 20 + 8)) ]; then
+    fail "a-learn: result has $size_learn bytes"
+else
+    ok
+fi
+
+# -- boot check: one byte of the genome flipped in flash -------------------------
+# flip ELF SYMBOL OFFSET OUT: copy ELF with byte OFFSET of SYMBOL inverted.
+flip() {
+    "$PYTHON" - "$@" <<'EOF'
+import subprocess, sys
+elf, sym, off, out = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4]
+addr = None
+for line in subprocess.run(["arm-none-eabi-nm", elf], capture_output=True, text=True, check=True).stdout.splitlines():
+    p = line.split()
+    if len(p) == 3 and p[2] == sym:
+        addr = int(p[0], 16)
+if addr is None:
+    sys.exit(f"flip: no symbol {sym} in {elf}")
+# The loaded section holding the address, from the section headers.
+for line in subprocess.run(["arm-none-eabi-objdump", "-h", elf], capture_output=True, text=True, check=True).stdout.splitlines():
+    p = line.split()
+    if len(p) >= 7 and p[0].isdigit():
+        size, vma, foff = int(p[2], 16), int(p[3], 16), int(p[5], 16)
+        if vma <= addr + off < vma + size:
+            data = bytearray(open(elf, "rb").read())
+            data[foff + addr + off - vma] ^= 0xFF
+            open(out, "wb").write(data)
+            sys.exit(0)
+sys.exit(f"flip: {sym}+{off} is in no section of {elf}")
+EOF
+}
+
+# check_rejected TARGET LABEL OFFSET EXPECTED_STATUS: status 0 = any non-zero.
+check_rejected() {
+    t=$1
+    label=$2
+    off=$3
+    want=$4
+    bad=$dir/corrupt-$label-$t.elf
+    flip "$ROOT/$B/fw/$t/t-emu-rand1/replay.elf" gnp_exported_genome "$off" "$bad" ||
+        { fail "cannot patch the image"; return; }
+    rc=$(run_qemu $t "$bad" a-learn.trace "corrupt-$label.$t")
+    res=$dir/corrupt-$label.$t
+    if [ "$rc" != 4 ]; then
+        fail "corrupted genome ($label) on $t: exit status $rc, 4 (rejected at boot) expected"
+        return
+    fi
+    # header: status at 10, n_nodes at 20; then 3000 zero wheel records, nothing else.
+    status=$(od -A n -t u2 -j 10 -N 2 "$res" | tr -d ' ')
+    nodes=$(od -A n -t u2 -j 20 -N 2 "$res" | tr -d ' ')
+    nonzero=$(od -A n -v -t u1 -j 24 "$res" | tr -s ' ' '\n' | grep -c '^[1-9]')
+    size=$(wc -c <"$res")
+    if [ "$want" != 0 ] && [ "$status" != "$want" ]; then
+        fail "corrupted genome ($label) on $t: status $status, $want expected"
+    elif [ "$status" = 0 ] || [ "$nodes" != 0 ] || [ "$nonzero" != 0 ] || [ "$size" != $((24 + 6000)) ]; then
+        fail "corrupted genome ($label) on $t: status $status, n_nodes $nodes, $nonzero non-zero wheel bytes, $size bytes"
+    else
+        ok
+    fi
+}
+# gnp_genome_t on ARM (AAPCS layout): format_version(2) n_subnodes n_connections
+# n_nodes(2) pad(2) checksum(4), then 42-byte nodes from byte 12 (kind, pad,
+# two 20-byte sub nodes: function, pad, param[2], q, branch[2]{target[2], q[2]}).
+# Byte 292 = node 6, sub node 1, low byte of its QSS: still a valid genome,
+# only the checksum catches it (status 13, GNP_ERR_CHECKSUM).  Byte 4 is
+# n_nodes (status 4, node count); byte 8 the stored checksum itself.
+for t in microbit mps2; do
+    check_rejected $t qvalue 292 13
+    check_rejected $t nodes 4 4
+    check_rejected $t checksum 8 13
+done
+
+# -- bad input -------------------------------------------------------------------
+# A trace for another genome: host exit 2, emulator exit 3.
+"$GNP" replay --genome "$ROOT/$B/emu/genomes/emu-rand1.json" -o "$dir/x.host" "$dir/other-genome.trace" \
+    2>"$dir/err"
+rc=$?
+if [ $rc != 2 ] || ! grep -q checksum "$dir/err" || [ -e "$dir/x.host" ]; then
+    fail "host replay of another genome's trace: exit $rc, $(cat "$dir/err")"
+else
+    ok
+fi
+rc=$(run_qemu microbit "$ROOT/$B/fw/microbit/t-emu-rand1/replay.elf" other-genome.trace x.mb)
+[ "$rc" = 3 ] && ok || fail "emulator replay of another genome's trace: exit $rc, 3 expected"
+# A truncated trace: host exit 2 naming the file, emulator exit 2.
+head -c 1000 "$dir/a-learn.trace" >"$dir/short.trace"
+"$GNP" replay --genome "$ROOT/$B/emu/genomes/emu-rand1.json" -o "$dir/x.host" "$dir/short.trace" 2>"$dir/err"
+rc=$?
+if [ $rc != 2 ] || ! grep -q short.trace "$dir/err"; then
+    fail "host replay of a truncated trace: exit $rc, $(cat "$dir/err")"
+else
+    ok
+fi
+for t in microbit mps2; do
+    rc=$(run_qemu $t "$ROOT/$B/fw/$t/t-emu-rand1/replay.elf" short.trace x.$t)
+    [ "$rc" = 2 ] && ok || fail "emulator replay of a truncated trace on $t: exit $rc, 2 expected"
+done
+rc=$(run_qemu microbit "$ROOT/$B/fw/microbit/t-emu-rand1/replay.elf" missing.trace x.mb)
+[ "$rc" = 1 ] && ok || fail "emulator replay of a missing trace: exit $rc, 1 expected"
+
+# -- the robot image fits its budget with a 61-node genome ---------------------------
+robot=$B/fw/robot/t-emu-rand1
+if "$PYTHON" firmware/port/fw_report.py --name robot --elf "$robot/robot.elf" --size arm-none-eabi-size \
+    --nm arm-none-eabi-nm --indirect gnp_agent_step= --flash-budget 32768 --ram-budget 4096 \
+    "$robot/robot.ci" $(find "$B/fw/robot/firmware" -name '*.ci') >"$dir/report" 2>&1; then
+    ok
+else
+    fail "robot image over budget or stack not bounded: $(cat "$dir/report")"
+fi
+
+echo "test_emu: $checks checks passed, $failures failed"
+[ "$failures" -eq 0 ]
