@@ -697,7 +697,10 @@ static int get_int(const ctx_t *c, const char *where, const cJSON *obj, const ch
         return perr(c, where, "\"%s\" must be an integer, not %s", key, type_name(v));
     }
     d = v->valuedouble;
-    if (!isfinite(d) || d != floor(d)) {
+    if (isinf(d)) {
+        return perr(c, where, "\"%s\" out of range %.0f..%.0f", key, lo, hi);
+    }
+    if (isnan(d) || d != floor(d)) {
         return perr(c, where, "\"%s\" must be an integer, not %.17g", key, d);
     }
     if (d < lo || d > hi) {
