@@ -234,6 +234,19 @@ $(B)/io-test/io_export_run_json: tests/io_export_run.c $(IO_SRCS:%.c=$(B)/host/%
 genomes/%.h: genomes/%.json $(B)/gnp
 	$(Q)$(B)/gnp export $< -o $@
 
+# libFuzzer on the genome reader, seeded with the test files (not part of
+# make test): make B=... fuzz-io-genome FUZZ_SECONDS=60
+FUZZ_SECONDS ?= 60
+$(B)/fuzz/fuzz_io_genome: tests/fuzz_io_genome.c $(IO_SRCS) $(FW_SRCS)
+	@mkdir -p $(@D)
+	$(Q)clang -std=c11 -D_POSIX_C_SOURCE=200809L -O1 -g -fsanitize=fuzzer,address,undefined \
+	    $(FW_INC) -Ihost_sim $^ -lcjson -lm -o $@
+fuzz-io-genome: $(B)/fuzz/fuzz_io_genome
+	@mkdir -p $(B)/fuzz/corpus
+	@cp tests/data/genomes/*.json $(B)/fuzz/corpus/
+	$(B)/fuzz/fuzz_io_genome -max_total_time=$(FUZZ_SECONDS) -max_len=65536 $(B)/fuzz/corpus
+.PHONY: fuzz-io-genome
+
 # ---- host_sim: trainer (host_sim/ga) ----------------------------------------------
 
 # ---- the gnp program (host_sim/cli) -----------------------------------------------
