@@ -1,0 +1,525 @@
+/*
+ * cmd_eval.c - `gnp eval`: the paper's implementation phase.
+ *
+ * Trained genomes (with the Q values they learned in training) go into an
+ * arena they have never seen and keep learning on-line (eps 0.01, alpha
+ * 0.10, gamma 0.9 by default, Table 2) for 3000 steps, from each of the
+ * arena's start positions, several repetitions each.  One CSV row per
+ * simulation; the analysis (analysis/analyze.py) reads only that file.
+ *
+ * Seeds: simulation (genome k, start s, repetition r) uses the episode seed
+ *   sim_seed_derive(sim_seed_derive(sim_seed_derive(base, k), s), r)
+ * written in its row, so `gnp run --seed` reproduces any one of them, and
+ * the results do not depend on the thread count.
+ */
+#include <errno.h>
+#include <getopt.h>
+#include <limits.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cjson/cJSON.h>
+
+#include "cli/cli.h"
+#include "io/io_file.h"
+#include "io/io_genome.h"
+#include "sim/sim_arena.h"
+#include "sim/sim_batch.h"
+#include "sim/sim_rng.h"
+
+#define EVAL_MAX_GENOMES 256
+
+typedef struct {
+    const char *arena_path;
+    const char *out_path;
+    const char *visits_path;
+    const char *case_name; /* NULL: each genome's own */
+    const char *method;    /* NULL: each genome's own, else tsrl */
+    unsigned reps;
+    unsigned steps;
+    double epsilon, alpha, gamma, noise;
+    uint64_t seed;
+    unsigned threads;
+} eval_opts_t;
+
+typedef struct {
+    const char *path;
+    gnp_genome_t genome;
+    io_genome_meta_t meta;
+    gnp_learning_t learn;
+    char case_name[IO_GENOME_CASE_MAX];
+    char method[8];
+} eval_genome_t;
+
+static void usage(FILE *out)
+{
+    fprintf(out,
+            "usage: gnp eval [options] GENOME.json...\n"
+            "\n"
+            "The implementation phase: each genome, with its learned Q values, learns on-line\n"
+            "in an arena it was not trained in, from every start position of the arena,\n"
+            "--reps times each.  Genome k on the command line is training run k (1-based).\n"
+            "\n"
+            "  -o, --out FILE       per-simulation CSV (required): case, run, genome, start,\n"
+            "                       rep, seed, steps, avg_reward, contact_steps\n"
+            "  -a, --arena FILE     arena (default host_sim/arenas/implementation.arena)\n"
+            "  -r, --reps N         repetitions per start position (default 30: with 10\n"
+            "                       starts, the paper's 300 simulations per individual)\n"
+            "  -n, --steps N        steps per simulation (default 3000)\n"
+            "      --epsilon X      exploration (default 0.01)\n"
+            "      --alpha X        learning rate (default 0.10)\n"
+            "      --gamma X        discount rate (default 0.9)\n"
+            "      --noise SIGMA    Gaussian sensor noise (default 50, as in training)\n"
+            "      --method M       tsrl, rl (single stage) or gnp (no learning); default:\n"
+            "                       the genome's training method, else tsrl\n"
+            "      --case NAME      case label for every row (default: each genome's case)\n"
+            "  -s, --seed N         base seed (default 1)\n"
+            "  -j, --threads N      worker threads (default: all cores)\n"
+            "      --visits FILE    also count node/connection visits (repetition 0 of each\n"
+            "                       start) into FILE: genome, node, sub, branch, conn, count\n"
+            "  -h, --help           this text\n"
+            "\n"
+            "Exit status: 0 done, 1 I/O failure, 2 bad input.\n");
+}
+
+static int parse_uint(const char *flag, const char *s, unsigned long long max, unsigned long long *out)
+{
+    char *end;
+    unsigned long long v;
+    errno = 0;
+    if (*s == '-' || *s == '\0') {
+        fprintf(stderr, "gnp eval: %s: expected a non-negative integer, got '%s'\n", flag, s);
+        return -1;
+    }
+    v = strtoull(s, &end, 10);
+    if (errno != 0 || *end != '\0' || v > max) {
+        fprintf(stderr, "gnp eval: %s: expected an integer 0..%llu, got '%s'\n", flag, max, s);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+static int parse_prob(const char *flag, const char *s, double *out)
+{
+    char *end;
+    double v = strtod(s, &end);
+    if (*s == '\0' || *end != '\0' || !(v >= 0.0 && v <= 1.0)) {
+        fprintf(stderr, "gnp eval: %s: expected a number in [0, 1], got '%s'\n", flag, s);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+static gnp_p15_t to_p15(double x)
+{
+    return (gnp_p15_t)lround(x * GNP_P15_ONE);
+}
+
+/* The training method recorded in a genome's config ({"learning":
+ * {"method": ...}}), or "" when there is none. */
+static const char *genome_method(const io_genome_meta_t *meta)
+{
+    const cJSON *learning = cJSON_GetObjectItemCaseSensitive(meta->config, "learning");
+    const cJSON *method = cJSON_GetObjectItemCaseSensitive(learning, "method");
+    return cJSON_IsString(method) ? method->valuestring : "";
+}
+
+static int method_stages(const char *method, uint8_t *fixed, bool *learning)
+{
+    if (strcmp(method, "tsrl") == 0) {
+        *fixed = 0;
+        *learning = true;
+    } else if (strcmp(method, "rl") == 0) {
+        *fixed = GNP_FIX_CONNECTION;
+        *learning = true;
+    } else if (strcmp(method, "gnp") == 0) {
+        *fixed = GNP_FIX_SUBNODE | GNP_FIX_CONNECTION;
+        *learning = false;
+    } else {
+        return -1;
+    }
+    return 0;
+}
+
+static uint64_t run_seed(uint64_t base, unsigned genome, unsigned start, unsigned rep)
+{
+    return sim_seed_derive(sim_seed_derive(sim_seed_derive(base, genome), start), rep);
+}
+
+static int parse_args(int argc, char **argv, eval_opts_t *o, int *first_genome)
+{
+    enum { OPT_EPS = 256, OPT_ALPHA, OPT_GAMMA, OPT_NOISE, OPT_METHOD, OPT_CASE, OPT_VISITS };
+    static const struct option longopts[] = {
+        {"out", required_argument, NULL, 'o'},      {"arena", required_argument, NULL, 'a'},
+        {"reps", required_argument, NULL, 'r'},     {"steps", required_argument, NULL, 'n'},
+        {"epsilon", required_argument, NULL, OPT_EPS}, {"alpha", required_argument, NULL, OPT_ALPHA},
+        {"gamma", required_argument, NULL, OPT_GAMMA}, {"noise", required_argument, NULL, OPT_NOISE},
+        {"method", required_argument, NULL, OPT_METHOD}, {"case", required_argument, NULL, OPT_CASE},
+        {"seed", required_argument, NULL, 's'},     {"threads", required_argument, NULL, 'j'},
+        {"visits", required_argument, NULL, OPT_VISITS}, {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
+    unsigned long long v;
+    int c;
+    uint8_t fixed;
+    bool learning;
+
+    o->arena_path = "host_sim/arenas/implementation.arena";
+    o->out_path = NULL;
+    o->visits_path = NULL;
+    o->case_name = NULL;
+    o->method = NULL;
+    o->reps = 30;
+    o->steps = 3000;
+    o->epsilon = 0.01;
+    o->alpha = 0.10;
+    o->gamma = 0.9;
+    o->noise = 50.0;
+    o->seed = 1;
+    o->threads = 0;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "o:a:r:n:s:j:h", longopts, NULL)) != -1) {
+        switch (c) {
+        case 'o': o->out_path = optarg; break;
+        case 'a': o->arena_path = optarg; break;
+        case 'r':
+            if (parse_uint("--reps", optarg, 100000, &v) != 0) return CLI_BAD_INPUT;
+            if (v == 0) {
+                fprintf(stderr, "gnp eval: --reps: must be at least 1\n");
+                return CLI_BAD_INPUT;
+            }
+            o->reps = (unsigned)v;
+            break;
+        case 'n':
+            if (parse_uint("--steps", optarg, 10000000, &v) != 0) return CLI_BAD_INPUT;
+            if (v == 0) {
+                fprintf(stderr, "gnp eval: --steps: must be at least 1\n");
+                return CLI_BAD_INPUT;
+            }
+            o->steps = (unsigned)v;
+            break;
+        case 's':
+            if (parse_uint("--seed", optarg, ULLONG_MAX, &v) != 0) return CLI_BAD_INPUT;
+            o->seed = v;
+            break;
+        case 'j':
+            if (parse_uint("--threads", optarg, 256, &v) != 0) return CLI_BAD_INPUT;
+            o->threads = (unsigned)v;
+            break;
+        case OPT_EPS: if (parse_prob("--epsilon", optarg, &o->epsilon) != 0) return CLI_BAD_INPUT; break;
+        case OPT_ALPHA: if (parse_prob("--alpha", optarg, &o->alpha) != 0) return CLI_BAD_INPUT; break;
+        case OPT_GAMMA: if (parse_prob("--gamma", optarg, &o->gamma) != 0) return CLI_BAD_INPUT; break;
+        case OPT_NOISE: {
+            char *end;
+            o->noise = strtod(optarg, &end);
+            if (*optarg == '\0' || *end != '\0' || !(o->noise >= 0.0 && o->noise <= 1000.0)) {
+                fprintf(stderr, "gnp eval: --noise: expected a sigma in [0, 1000], got '%s'\n", optarg);
+                return CLI_BAD_INPUT;
+            }
+            break;
+        }
+        case OPT_METHOD:
+            if (method_stages(optarg, &fixed, &learning) != 0) {
+                fprintf(stderr, "gnp eval: --method: expected tsrl, rl or gnp, got '%s'\n", optarg);
+                return CLI_BAD_INPUT;
+            }
+            o->method = optarg;
+            break;
+        case OPT_CASE: o->case_name = optarg; break;
+        case OPT_VISITS: o->visits_path = optarg; break;
+        case 'h': usage(stdout); return -1;
+        default: usage(stderr); return CLI_BAD_INPUT;
+        }
+    }
+    if (o->out_path == NULL) {
+        fprintf(stderr, "gnp eval: --out FILE is required\n");
+        return CLI_BAD_INPUT;
+    }
+    if (optind >= argc) {
+        fprintf(stderr, "gnp eval: no genome files given\n");
+        return CLI_BAD_INPUT;
+    }
+    if (argc - optind > EVAL_MAX_GENOMES) {
+        fprintf(stderr, "gnp eval: at most %d genome files\n", EVAL_MAX_GENOMES);
+        return CLI_BAD_INPUT;
+    }
+    *first_genome = optind;
+    return CLI_OK;
+}
+
+static int load_genomes(const eval_opts_t *o, char **paths, unsigned n, eval_genome_t *g)
+{
+    char err[512];
+    unsigned k;
+    for (k = 0; k < n; k++) {
+        const char *method;
+        uint8_t fixed;
+        bool learning;
+        g[k].path = paths[k];
+        io_genome_meta_init(&g[k].meta);
+        if (io_genome_load(paths[k], &g[k].genome, &g[k].meta, err, sizeof err) != 0) {
+            fprintf(stderr, "gnp eval: %s\n", err);
+            return -1;
+        }
+        method = o->method != NULL ? o->method : genome_method(&g[k].meta);
+        if (*method == '\0') {
+            method = "tsrl";
+        }
+        if (method_stages(method, &fixed, &learning) != 0) {
+            fprintf(stderr, "gnp eval: %s: config.learning.method: unknown method '%s'\n", paths[k],
+                    method);
+            return -1;
+        }
+        snprintf(g[k].method, sizeof g[k].method, "%s", method);
+        snprintf(g[k].case_name, sizeof g[k].case_name, "%s",
+                 o->case_name != NULL ? o->case_name
+                                      : (g[k].meta.case_name[0] != '\0' ? g[k].meta.case_name : "?"));
+        g[k].learn.epsilon = to_p15(o->epsilon);
+        g[k].learn.alpha = to_p15(o->alpha);
+        g[k].learn.gamma = to_p15(o->gamma);
+        g[k].learn.learning = learning;
+        g[k].learn.fixed_stages = fixed;
+    }
+    return 0;
+}
+
+/* Node/connection visit counts of one genome: [node][sub][branch][conn]. */
+typedef struct {
+    uint64_t count[GNP_MAX_NODES][GNP_SUBNODES][GNP_BRANCHES][GNP_CONNECTIONS];
+} eval_visits_t;
+
+static void count_visit(void *ctx, uint8_t node, uint8_t sub, uint8_t branch, uint8_t conn)
+{
+    eval_visits_t *v = ctx;
+    v->count[node][sub][branch][conn]++;
+}
+
+/* Replays a recorded episode into a fresh agent with an observer: the
+ * trace holds exactly what the agent was given, so the replay takes exactly
+ * the same path (sim_episode.h) and the simulation need not run twice. */
+static void replay_visits(const eval_genome_t *g, uint64_t seed, const sim_trace_row_t *trace,
+                          unsigned steps, eval_visits_t *visits)
+{
+    gnp_agent_t agent;
+    unsigned t;
+    if (gnp_agent_init(&agent, &g->genome, &g->learn, sim_episode_agent_seed(seed), NULL) != GNP_OK) {
+        return; /* cannot happen: the same genome already ran */
+    }
+    gnp_agent_observe(&agent, count_visit, visits);
+    for (t = 0; t < steps; t++) {
+        gnp_agent_step(&agent, trace[t].sensors, trace[t].reward_in_q12);
+    }
+}
+
+static int write_visits(const eval_opts_t *o, const eval_genome_t *g, unsigned n_genomes,
+                        const eval_visits_t *visits)
+{
+    FILE *f;
+    char tmp[4096];
+    unsigned k, i, ip, q, r;
+    if (snprintf(tmp, sizeof tmp, "%s.tmp", o->visits_path) >= (int)sizeof tmp ||
+        (f = fopen(tmp, "w")) == NULL) {
+        fprintf(stderr, "gnp eval: %s: cannot write: %s\n", o->visits_path, strerror(errno));
+        return -1;
+    }
+    fprintf(f, "run,genome,node,sub,branch,conn,count\n");
+    for (k = 0; k < n_genomes; k++) {
+        for (i = 1; i < g[k].genome.n_nodes; i++) {
+            for (ip = 0; ip < GNP_SUBNODES; ip++) {
+                for (q = 0; q < GNP_BRANCHES; q++) {
+                    for (r = 0; r < GNP_CONNECTIONS; r++) {
+                        uint64_t c = visits[k].count[i][ip][q][r];
+                        if (c != 0) {
+                            fprintf(f, "%u,%s,%u,%u,%u,%u,%llu\n", k + 1, g[k].path, i, ip, q, r,
+                                    (unsigned long long)c);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    if (fclose(f) != 0 || rename(tmp, o->visits_path) != 0) {
+        fprintf(stderr, "gnp eval: %s: cannot write: %s\n", o->visits_path, strerror(errno));
+        remove(tmp);
+        return -1;
+    }
+    return 0;
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+int cmd_eval(int argc, char **argv)
+{
+    eval_opts_t o;
+    eval_genome_t *genomes = NULL;
+    eval_visits_t *visits = NULL;
+    sim_arena_t *arena = NULL;
+    sim_job_t *jobs = NULL;
+    sim_trace_row_t *traces = NULL;
+    sim_pool_t *pool = NULL;
+    char err[1024], tmp[4096];
+    int first, rc, status = CLI_FAILED;
+    unsigned n_genomes, n_starts, k, s, r;
+    size_t n_jobs, j, done, chunk;
+    FILE *out = NULL;
+    double t0;
+    bool progress = isatty(STDERR_FILENO) != 0;
+
+    rc = parse_args(argc, argv, &o, &first);
+    if (rc != CLI_OK) {
+        return rc < 0 ? CLI_OK : rc;
+    }
+    n_genomes = (unsigned)(argc - first);
+    arena = malloc(sizeof *arena);
+    genomes = calloc(n_genomes, sizeof *genomes);
+    if (arena == NULL || genomes == NULL) {
+        fprintf(stderr, "gnp eval: out of memory\n");
+        goto done;
+    }
+    if (sim_arena_load(arena, o.arena_path, err, sizeof err) != 0) {
+        fprintf(stderr, "gnp eval: %s\n", err);
+        status = CLI_BAD_INPUT;
+        goto done;
+    }
+    if (load_genomes(&o, argv + first, n_genomes, genomes) != 0) {
+        status = CLI_BAD_INPUT;
+        goto done;
+    }
+    n_starts = arena->n_starts;
+    n_jobs = (size_t)n_genomes * n_starts * o.reps;
+    jobs = calloc(n_jobs, sizeof *jobs);
+    if (jobs == NULL) {
+        fprintf(stderr, "gnp eval: out of memory for %zu jobs\n", n_jobs);
+        goto done;
+    }
+    if (o.visits_path != NULL) {
+        /* One trace per (genome, start) for repetition 0. */
+        traces = malloc((size_t)n_genomes * n_starts * o.steps * sizeof *traces);
+        visits = calloc(n_genomes, sizeof *visits);
+        if (traces == NULL || visits == NULL) {
+            fprintf(stderr, "gnp eval: out of memory for the visit traces\n");
+            goto done;
+        }
+    }
+    j = 0;
+    for (k = 0; k < n_genomes; k++) {
+        for (s = 0; s < n_starts; s++) {
+            for (r = 0; r < o.reps; r++, j++) {
+                sim_episode_t *ep = &jobs[j].episode;
+                *ep = sim_episode_default();
+                ep->genome = &genomes[k].genome;
+                ep->learn = genomes[k].learn;
+                ep->start = arena->start[s].pose;
+                ep->steps = o.steps;
+                ep->noise_sigma = o.noise;
+                ep->seed = run_seed(o.seed, k + 1, s, r);
+                if (traces != NULL && r == 0) {
+                    jobs[j].trace = traces + ((size_t)k * n_starts + s) * o.steps;
+                }
+            }
+        }
+    }
+
+    pool = sim_pool_create(arena, o.threads);
+    if (pool == NULL) {
+        fprintf(stderr, "gnp eval: cannot start the worker threads\n");
+        goto done;
+    }
+    t0 = now_s();
+    chunk = (size_t)sim_pool_threads(pool) * 8u;
+    for (done = 0; done < n_jobs; done += chunk) {
+        size_t n = n_jobs - done < chunk ? n_jobs - done : chunk;
+        sim_pool_run(pool, jobs + done, n);
+        if (progress) {
+            double dt = now_s() - t0, rate = (double)(done + n) / (dt > 0 ? dt : 1e-9);
+            fprintf(stderr, "\rgnp eval: %zu/%zu simulations, %.1f/s, ETA %.0f s   ", done + n, n_jobs,
+                    rate, (double)(n_jobs - done - n) / rate);
+        }
+    }
+    if (progress) {
+        fprintf(stderr, "\n");
+    }
+    for (j = 0; j < n_jobs; j++) {
+        if (jobs[j].status != SIM_EPISODE_OK) {
+            unsigned gk = (unsigned)(j / ((size_t)n_starts * o.reps));
+            unsigned sk = (unsigned)(j / o.reps % n_starts);
+            fprintf(stderr, "gnp eval: %s from start %s: the episode was rejected (status %d)\n",
+                    genomes[gk].path, arena->start[sk].name, (int)jobs[j].status);
+            status = CLI_BAD_INPUT;
+            goto done;
+        }
+    }
+
+    /* Write the rows to a temporary file, then rename: a failed run never
+     * leaves a half-written table behind. */
+    if (snprintf(tmp, sizeof tmp, "%s.tmp", o.out_path) >= (int)sizeof tmp ||
+        (out = fopen(tmp, "w")) == NULL) {
+        fprintf(stderr, "gnp eval: %s: cannot write: %s\n", o.out_path, strerror(errno));
+        goto done;
+    }
+    fprintf(out, "case,run,genome,method,start,rep,seed,steps,avg_reward,contact_steps\n");
+    j = 0;
+    for (k = 0; k < n_genomes; k++) {
+        for (s = 0; s < n_starts; s++) {
+            for (r = 0; r < o.reps; r++, j++) {
+                fprintf(out, "%s,%u,%s,%s,%s,%u,%llu,%u,%.17g,%u\n", genomes[k].case_name, k + 1,
+                        genomes[k].path, genomes[k].method, arena->start[s].name, r,
+                        (unsigned long long)jobs[j].episode.seed, jobs[j].result.steps,
+                        jobs[j].result.fitness, jobs[j].result.contact_steps);
+            }
+        }
+    }
+    if (fclose(out) != 0 || rename(tmp, o.out_path) != 0) {
+        out = NULL;
+        fprintf(stderr, "gnp eval: %s: cannot write: %s\n", o.out_path, strerror(errno));
+        remove(tmp);
+        goto done;
+    }
+    out = NULL;
+    if (visits != NULL) {
+        for (k = 0; k < n_genomes; k++) {
+            for (s = 0; s < n_starts; s++) {
+                replay_visits(&genomes[k], run_seed(o.seed, k + 1, s, 0),
+                              traces + ((size_t)k * n_starts + s) * o.steps, o.steps, &visits[k]);
+            }
+        }
+        if (write_visits(&o, genomes, n_genomes, visits) != 0) {
+            goto done;
+        }
+    }
+    {
+        double dt = now_s() - t0;
+        fprintf(stderr, "gnp eval: %zu simulations of %u steps in %.1f s (%.0f robot-steps/s) -> %s\n",
+                n_jobs, o.steps, dt, (double)n_jobs * o.steps / (dt > 0 ? dt : 1e-9), o.out_path);
+    }
+    status = CLI_OK;
+done:
+    if (out != NULL) {
+        fclose(out);
+        remove(tmp);
+    }
+    if (pool != NULL) {
+        sim_pool_destroy(pool);
+    }
+    if (genomes != NULL) {
+        for (k = 0; k < n_genomes; k++) {
+            io_genome_meta_free(&genomes[k].meta);
+        }
+    }
+    free(genomes);
+    free(visits);
+    free(traces);
+    free(jobs);
+    free(arena);
+    return status;
+}
