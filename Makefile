@@ -29,8 +29,8 @@ msg       = @true
 endif
 
 # Debian packages the project needs (make deps installs the missing ones).
-DEPS_PKGS := libbox2d-dev libcmocka-dev libcjson-dev qemu-system-arm \
-             gcc-arm-none-eabi python3-matplotlib python3-scipy python3-numpy graphviz
+DEPS_PKGS := libbox2d-dev libcmocka-dev libcjson-dev libinih-dev qemu-system-arm \
+             gcc-arm-none-eabi gcc-riscv64-unknown-elf python3-matplotlib python3-scipy python3-numpy graphviz
 
 # The firmware core's flags (STYLE.md): C99, warnings as errors.
 STRICT   := -std=c99 -pedantic -Wall -Wextra -Wconversion -Wshadow \
@@ -158,7 +158,7 @@ $(B)/small/tests/test_%: $(B)/small/tests/test_%.o $(B)/small/tests/gnp_test_uti
 $(B)/test/tests/%.o: TEST_CFLAGS += -Itests -Ihost_sim -Wno-missing-prototypes
 $(B)/small/tests/%.o: TEST_CFLAGS += -Itests -Wno-missing-prototypes
 
-unit-test: $(TEST_BINS) $(TEST_PREREQS)
+unit-test: $$(TEST_BINS) $$(TEST_PREREQS)
 
 test: deps
 	@$(MAKE) --no-print-directory unit-test check-nomalloc sizes
@@ -192,6 +192,60 @@ HOST_CXX_SRCS :=
 HOST_LIBS     := -lm -pthread
 
 # ---- host_sim: simulator (host_sim/sim) -----------------------------------------
+#
+# Box2D 2.4.1 behind a C API (sim_box2d.cpp is the only C++ file), the Khepera
+# robot, IR sensors, arena files, the episode runner and the thread pool
+# (docs/simulator.md).  `make bench` measures the paper's workload.
+
+SIM_SRCS     := host_sim/sim/sim_rng.c host_sim/sim/sim_robot.c host_sim/sim/sim_ir.c \
+                host_sim/sim/sim_arena.c host_sim/sim/sim_world.c host_sim/sim/sim_episode.c \
+                host_sim/sim/sim_batch.c
+SIM_CXX_SRCS := host_sim/sim/sim_box2d.cpp
+HOST_SRCS     += $(SIM_SRCS)
+HOST_CXX_SRCS += $(SIM_CXX_SRCS)
+HOST_LIBS     += -lbox2d
+SIM_TEST_OBJS := $(SIM_SRCS:%.c=$(B)/test/%.o) $(SIM_CXX_SRCS:%.cpp=$(B)/test/%.o)
+
+SIM_TESTS     := sim_ir sim_robot sim_arena sim_world sim_episode sim_determinism
+SIM_TEST_BINS := $(SIM_TESTS:%=$(B)/test/tests/test_%)
+TEST_BINS     += $(SIM_TEST_BINS)
+$(SIM_TEST_BINS): $(B)/test/tests/test_%: $(B)/test/tests/test_%.o \
+    $(B)/test/tests/gnp_test_util.o $(SIM_TEST_OBJS) $(B)/test/libgnp.a
+	$(call msg,LINK,$@)
+	$(Q)$(CXX) $(SAN) $^ -lbox2d $(CMOCKA_LIBS) -lm -pthread -o $@
+
+# The determinism test again at -O0 and at -O2 (the gnp program's objects):
+# all three builds must give the same golden trace hash.
+SIM_TEST_DEFS := -DSIM_ARENA_DIR='"host_sim/arenas"' -DSIM_BAD_ARENA_DIR='"tests/data/arenas"'
+SIM_DET_FLAGS := -std=c11 -D_POSIX_C_SOURCE=200809L $(HOST_WARN) -Wno-missing-prototypes -pthread \
+                 $(HOST_FP) -g $(FW_INC) -Ihost_sim -Itests $(SIM_TEST_DEFS)
+$(B)/sim-O0/%.o: %.c
+	@mkdir -p $(@D)
+	$(call msg,CC-O0,$<)
+	$(Q)$(CC) $(SIM_DET_FLAGS) -O0 $(DEPFLAGS) -c $< -o $@
+$(B)/sim-O0/%.o: %.cpp
+	@mkdir -p $(@D)
+	$(call msg,CXX-O0,$<)
+	$(Q)$(CXX) $(CXXFLAGS_HOST) -O0 -g $(DEPFLAGS) -c $< -o $@
+$(B)/sim-O2/%.o: %.c
+	@mkdir -p $(@D)
+	$(call msg,CC-O2,$<)
+	$(Q)$(CC) $(SIM_DET_FLAGS) -O2 $(DEPFLAGS) -c $< -o $@
+SIM_DET_TEST := tests/test_sim_determinism.o tests/gnp_test_util.o
+$(B)/sim-O0/tests/test_sim_determinism: $(SIM_DET_TEST:%=$(B)/sim-O0/%) \
+    $(SIM_SRCS:%.c=$(B)/sim-O0/%.o) $(SIM_CXX_SRCS:%.cpp=$(B)/sim-O0/%.o) $(FW_SRCS:%.c=$(B)/sim-O0/%.o)
+	$(call msg,LINK,$@)
+	$(Q)$(CXX) $^ -lbox2d $(CMOCKA_LIBS) -lm -pthread -o $@
+$(B)/sim-O2/tests/test_sim_determinism: $(SIM_DET_TEST:%=$(B)/sim-O2/%) \
+    $(SIM_SRCS:%.c=$(B)/host/%.o) $(SIM_CXX_SRCS:%.cpp=$(B)/host/%.o) $(B)/host/libgnp.a
+	$(call msg,LINK,$@)
+	$(Q)$(CXX) $^ -lbox2d $(CMOCKA_LIBS) -lm -pthread -o $@
+TEST_BINS += $(B)/sim-O0/tests/test_sim_determinism $(B)/sim-O2/tests/test_sim_determinism
+
+# Arena files the tests load, and the bad ones the parser must reject.
+$(B)/test/tests/test_sim_%.o: TEST_CFLAGS += $(SIM_TEST_DEFS)
+# unit-test's own prerequisite list is expanded before this section.
+unit-test: $(SIM_TEST_BINS) $(B)/sim-O0/tests/test_sim_determinism $(B)/sim-O2/tests/test_sim_determinism
 
 # ---- host_sim: genome files and export (host_sim/io) --------------------------
 #
@@ -248,6 +302,57 @@ fuzz-io-genome: $(B)/fuzz/fuzz_io_genome
 .PHONY: fuzz-io-genome
 
 # ---- host_sim: trainer (host_sim/ga) ----------------------------------------------
+#
+# The genetic algorithm (docs/training.md): settings are INI files in
+# configs/ read with Debian's libinih; `gnp train` writes a run directory
+# (config.ini, log.csv, checkpoint.bin, best.json, best.h).
+#
+# make train   a short real training on configs/$(PRESET).ini; the run goes to
+#              $(RUN) (default runs/<preset>-<date>), the best genome to
+#              genomes/trained.json and genomes/trained.h.  PRESET, GENERATIONS,
+#              POPULATION, SEED, THREADS and RUN override the preset.
+
+GA_SRCS := host_sim/ga/ga_rand.c host_sim/ga/ga_config.c host_sim/ga/ga_ops.c \
+           host_sim/ga/ga_population.c host_sim/ga/ga_log.c host_sim/ga/ga_checkpoint.c \
+           host_sim/ga/ga_eval.c host_sim/ga/ga_train.c
+HOST_SRCS += $(GA_SRCS) host_sim/cli/cmd_train.c
+HOST_LIBS += -linih
+GA_TEST_OBJS := $(GA_SRCS:%.c=$(B)/test/%.o)
+
+GA_TESTS     := ga_ops ga_config ga_population ga_train
+GA_TEST_BINS := $(GA_TESTS:%=$(B)/test/tests/test_%)
+TEST_BINS    += $(GA_TEST_BINS)
+$(GA_TEST_BINS): $(B)/test/tests/test_%: $(B)/test/tests/test_%.o \
+    $(B)/test/tests/gnp_test_util.o $(GA_TEST_OBJS) $(IO_TEST_OBJS) $(SIM_TEST_OBJS) $(B)/test/libgnp.a
+	$(call msg,LINK,$@)
+	$(Q)$(CXX) $(SAN) $^ -lbox2d -lcjson -linih $(CMOCKA_LIBS) -lm -pthread -o $@
+# The GA's tests include the trainer's C11 headers.
+$(GA_TEST_BINS:%=%.o): TEST_CFLAGS := $(HOST_SIM_CFLAGS) -O1 -g $(HOST_FP) $(SAN) -Itests \
+    -Wno-missing-prototypes
+
+# Shell checks of `gnp train`: resume after kill -9, thread counts, bad input.
+TEST_SCRIPTS += tests/test_train_resume.sh tests/test_train_threads.sh tests/test_train_cli.sh
+TEST_PREREQS += $(GNP)
+
+PRESET      ?= default
+GENERATIONS ?=
+POPULATION  ?=
+SEED        ?=
+THREADS     ?=
+RUN         ?=
+TRAIN_FLAGS  = --preset $(PRESET) $(if $(GENERATIONS),--generations $(GENERATIONS)) \
+               $(if $(POPULATION),--population $(POPULATION)) $(if $(SEED),--seed $(SEED)) \
+               $(if $(THREADS),--threads $(THREADS))
+
+.PHONY: train
+train: deps
+	@$(MAKE) --no-print-directory $(GNP)
+	@run='$(RUN)'; [ -n "$$run" ] || run=runs/$(PRESET)-$$(date +%Y%m%d-%H%M%S); \
+	mkdir -p genomes && \
+	$(GNP) train $(TRAIN_FLAGS) --run "$$run" \
+	    --export-json genomes/trained.json --export-header genomes/trained.h && \
+	echo "train: run in $$run; best genome in genomes/trained.json and genomes/trained.h"
+
 
 # ---- the gnp program (host_sim/cli) -----------------------------------------------
 
@@ -263,6 +368,197 @@ gnp: $(GNP)
 .PHONY: gnp
 
 # ---- firmware images and emulation (firmware/port) --------------------------------
+#
+# The core and genome run on three images (docs/firmware.md):
+#   robot     NXP KL02 (Cortex-M0+, 32 KB flash, 4 KB RAM): control loop + port_kl02.c
+#   microbit  QEMU -M microbit (Cortex-M0): trace replay over semihosting
+#   mps2      QEMU -M mps2-an385 (Cortex-M3): the same replay
+# Objects shared by all images of a target go to $(B)/fw/<target>/; the main
+# object, which compiles a genome in, to $(B)/fw/<target>/<tag>/, where tag
+# is g-<GENOME> for genomes/<GENOME>.h and t-<name> for the tests' genomes.
+
+GENOME   ?= trained
+GENOME_H ?= genomes/$(GENOME).h
+PORT     := firmware/port
+QEMU     ?= qemu-system-arm
+RV_CC    ?= riscv64-unknown-elf-gcc
+RV_SIZE  ?= riscv64-unknown-elf-size
+EMU_DIR  := $(B)/emu
+
+# Host side: the gnp record / replay commands, over the same replay code.
+PORT_SHARED := $(PORT)/gnp_control.c $(PORT)/gnp_trace.c $(PORT)/gnp_replay.c
+HOST_SRCS += $(PORT_SHARED) host_sim/io/io_trace.c host_sim/cli/cmd_record.c host_sim/cli/cmd_replay.c
+PORT_USERS := host_sim/io/io_trace host_sim/cli/cmd_record host_sim/cli/cmd_replay
+$(PORT_USERS:%=$(B)/host/%.o): HOST_CFLAGS += -I$(PORT)
+$(PORT_USERS:%=$(B)/test/%.o) $(B)/test/tests/test_trace.o $(B)/test/tests/test_trace_genome.o: \
+    TEST_CFLAGS += -I$(PORT)
+
+FW_TARGETS       := robot microbit mps2
+FW_CPU_robot     := cortex-m0plus
+FW_CPU_microbit  := cortex-m0
+FW_CPU_mps2      := cortex-m3
+FW_LD_robot      := $(PORT)/robot_kl02.ld
+FW_LD_microbit   := $(PORT)/emu_microbit.ld
+FW_LD_mps2       := $(PORT)/emu_mps2.ld
+FW_BASE_SRCS     := $(FW_SRCS) $(PORT)/gnp_control.c $(PORT)/gnp_startup.c $(PORT)/gnp_mem.c
+FW_SRCS_robot    := $(FW_BASE_SRCS) $(PORT)/port_kl02.c
+FW_SRCS_microbit := $(FW_BASE_SRCS) $(PORT)/gnp_trace.c $(PORT)/gnp_replay.c $(PORT)/gnp_semihost.c
+FW_SRCS_mps2     := $(FW_SRCS_microbit)
+FW_MAIN_robot    := robot_main
+FW_MAIN_replay   := emu_main
+FW_MAIN_bench    := emu_main
+FW_DEFS_bench    := -DGNP_EMU_BENCH
+# Calls through pointers, for the stack analysis: the observer is never set
+# on a target, the replay's callbacks are the emulator's byte movers.
+FW_INDIRECT_robot  := --indirect gnp_agent_step=
+FW_INDIRECT_replay := --indirect gnp_agent_step= --indirect gnp_replay_run=emu_read,emu_write \
+                      --indirect metered_step=
+FW_INDIRECT_bench  := $(subst metered_step=,metered_step=systick_up,$(FW_INDIRECT_replay))
+FW_IMG_CFLAGS := $(STRICT) -mthumb -Os -ffunction-sections -fdata-sections -ffreestanding \
+                 -fstack-usage -fcallgraph-info=su $(FW_INC) -I$(PORT)
+FW_LDFLAGS    := -mthumb -nostdlib -L$(PORT) -Wl,--gc-sections
+# Budgets of the robot image (issue 6) and the goals reported against.
+FW_FLASH_BUDGET := 32768
+FW_RAM_BUDGET   := 4096
+FW_FLASH_GOAL   := 8192
+FW_RAM_GOAL     := 2048
+
+# gnp_mem.c's loops must not be turned back into memcpy/memset calls.
+$(B)/fw/%/firmware/port/gnp_mem.o: FW_EXTRA := -fno-tree-loop-distribute-patterns
+
+define FW_OBJ_RULE
+$(B)/fw/$(1)/%.o: %.c
+	@mkdir -p $$(@D)
+	$$(call msg,CC-$(1),$$<)
+	$$(Q)$$(ARM_CC) -mcpu=$$(FW_CPU_$(1)) $$(FW_IMG_CFLAGS) $$(FW_EXTRA) $$(DEPFLAGS) -c $$< -o $$@
+endef
+$(foreach t,$(FW_TARGETS),$(eval $(call FW_OBJ_RULE,$(t))))
+
+# $(1) target, $(2) tag, $(3) genome header, $(4) image: robot | replay | bench.
+# Defines the image's ELF and its report (sizes, stack; budgets for the robot).
+define FW_IMAGE_RULE
+$(B)/fw/$(1)/$(2)/$(4).o: $(PORT)/$(FW_MAIN_$(4)).c $(3)
+	@mkdir -p $$(@D)
+	$$(call msg,CC-$(1),$$@)
+	$$(Q)$$(ARM_CC) -mcpu=$$(FW_CPU_$(1)) $$(FW_IMG_CFLAGS) $$(FW_DEFS_$(4)) \
+	    -DGNP_GENOME_HEADER='"$(abspath $(3))"' $$(DEPFLAGS) -c $$< -o $$@
+$(B)/fw/$(1)/$(2)/$(4).elf: $(B)/fw/$(1)/$(2)/$(4).o $$(FW_SRCS_$(1):%.c=$(B)/fw/$(1)/%.o) \
+    $$(FW_LD_$(1)) $(PORT)/gnp_sections.ld
+	$$(call msg,LINK,$$@)
+	$$(Q)$$(ARM_CC) -mcpu=$$(FW_CPU_$(1)) $$(FW_LDFLAGS) -T$$(FW_LD_$(1)) -Wl,-Map=$$(@:.elf=.map) \
+	    $$(filter %.o,$$^) -lgcc -o $$@
+$(B)/fw/$(1)/$(2)/$(4).report: $(B)/fw/$(1)/$(2)/$(4).elf $(PORT)/fw_report.py
+	$$(Q)$(PYTHON) $(PORT)/fw_report.py --name "$(1) ($(FW_CPU_$(1)), $(4), $(2))" --elf $$< \
+	    --size $(ARM_SIZE) --nm $(ARM_NM) $(FW_INDIRECT_$(4)) \
+	    $(if $(filter robot,$(1)),--flash-budget $(FW_FLASH_BUDGET) --ram-budget $(FW_RAM_BUDGET) \
+	        --flash-goal $(FW_FLASH_GOAL) --ram-goal $(FW_RAM_GOAL)) \
+	    $$(@:.report=.ci) $$(FW_SRCS_$(1):%.c=$(B)/fw/$(1)/%.ci) > $$@.tmp || \
+	    { cat $$@.tmp; rm -f $$@.tmp; exit 1; }
+	$$(Q)mv $$@.tmp $$@
+endef
+
+# The tests' genomes: a random 61-node genome and the worst case of the
+# core's work bound (only judgment nodes), written by a test tool and
+# exported with gnp export like any other genome.
+EMU_GENOMES := emu-rand1 emu-rand2 emu-worst
+$(B)/emu/tools/test_trace_genome: $(B)/test/tests/test_trace_genome.o $(B)/test/tests/gnp_test_util.o \
+    $(IO_SRCS:%.c=$(B)/test/%.o) $(B)/test/libgnp.a
+	@mkdir -p $(@D)
+	$(call msg,LINK,$@)
+	$(Q)$(CC) $(SAN) $^ $(CMOCKA_LIBS) -lcjson -lm -o $@
+$(EMU_DIR)/genomes/emu-rand%.json: $(B)/emu/tools/test_trace_genome
+	@mkdir -p $(@D)
+	$(Q)$< random $* $@
+$(EMU_DIR)/genomes/emu-worst.json: $(B)/emu/tools/test_trace_genome
+	@mkdir -p $(@D)
+	$(Q)$< worst $@
+$(EMU_DIR)/genomes/%.h: $(EMU_DIR)/genomes/%.json $(GNP)
+	$(Q)$(GNP) export $< -o $@
+.PRECIOUS: $(EMU_DIR)/genomes/%.json $(EMU_DIR)/genomes/%.h
+
+# Images: make firmware's for GENOME, the emulator tests', the benchmark's.
+$(eval $(call FW_IMAGE_RULE,robot,g-$(GENOME),$(GENOME_H),robot))
+$(eval $(call FW_IMAGE_RULE,microbit,g-$(GENOME),$(GENOME_H),replay))
+$(eval $(call FW_IMAGE_RULE,mps2,g-$(GENOME),$(GENOME_H),replay))
+$(foreach g,emu-rand1 emu-rand2,$(foreach t,microbit mps2,\
+    $(eval $(call FW_IMAGE_RULE,$(t),t-$(g),$(EMU_DIR)/genomes/$(g).h,replay))))
+$(eval $(call FW_IMAGE_RULE,robot,t-emu-rand1,$(EMU_DIR)/genomes/emu-rand1.h,robot))
+$(foreach g,emu-rand1 emu-worst,$(foreach t,microbit mps2,\
+    $(eval $(call FW_IMAGE_RULE,$(t),t-$(g),$(EMU_DIR)/genomes/$(g).h,bench))))
+
+FW_REPORTS := $(B)/fw/robot/g-$(GENOME)/robot.report $(B)/fw/microbit/g-$(GENOME)/replay.report \
+              $(B)/fw/mps2/g-$(GENOME)/replay.report
+
+.PHONY: firmware emu-test firmware-bench
+firmware: deps
+	@test -f $(GENOME_H) || test -f $(GENOME_H:.h=.json) || { \
+	    echo "make firmware: no genome $(GENOME_H) (nor $(GENOME_H:.h=.json)): run 'make train'" \
+	         "or pass GENOME=<name> for genomes/<name>.h" >&2; exit 2; }
+	@$(MAKE) --no-print-directory $(FW_REPORTS)
+	@cat $(FW_REPORTS)
+
+# What emu-test needs built; tests/test_emu.sh does the comparisons.
+EMU_TEST_PREREQS := $(GNP) $(PORT)/fw_report.py \
+    $(foreach g,emu-rand1 emu-rand2,$(foreach t,microbit mps2,$(B)/fw/$(t)/t-$(g)/replay.elf)) \
+    $(B)/fw/robot/t-emu-rand1/robot.elf $(EMU_DIR)/genomes/emu-rand1.json $(EMU_DIR)/genomes/emu-rand2.json
+TEST_PREREQS += $(EMU_TEST_PREREQS)
+TEST_BINS += $(B)/test/tests/test_trace
+# unit-test's own list was expanded above this section: name what it needs.
+unit-test: $(B)/test/tests/test_trace $(EMU_TEST_PREREQS)
+ifneq ($(shell command -v $(QEMU) 2>/dev/null),)
+TEST_SCRIPTS += tests/test_emu.sh
+endif
+$(B)/test/tests/test_trace: $(B)/test/tests/test_trace.o $(B)/test/tests/gnp_test_util.o \
+    $(PORT_SHARED:%.c=$(B)/test/%.o) $(B)/test/host_sim/io/io_trace.o $(IO_SRCS:%.c=$(B)/test/%.o) \
+    $(B)/test/libgnp.a
+	$(call msg,LINK,$@)
+	$(Q)$(CC) $(SAN) $^ $(CMOCKA_LIBS) -lcjson -lm -o $@
+
+emu-test: deps $(EMU_TEST_PREREQS)
+	@B=$(B) QEMU=$(QEMU) PYTHON=$(PYTHON) tests/test_emu.sh
+
+BENCH_IMAGES := $(foreach g,emu-rand1 emu-worst,$(foreach t,microbit mps2,$(B)/fw/$(t)/t-$(g)/bench.elf))
+# GENOME too, when it exists (the trained genome after make train).
+$(foreach t,microbit mps2,$(eval $(call FW_IMAGE_RULE,$(t),g-$(GENOME),$(GENOME_H),bench)))
+BENCH_IMAGES += $(if $(wildcard $(GENOME_H:.h=.json)),$(foreach t,microbit mps2,$(B)/fw/$(t)/g-$(GENOME)/bench.elf))
+RV_FLAGS := $(STRICT) -march=rv32imc -mabi=ilp32 -Os -ffreestanding -nostdlib -ffunction-sections \
+            -fdata-sections $(FW_INC)
+$(B)/rv32/%.o: %.c
+	@mkdir -p $(@D)
+	$(call msg,CC-rv32,$<)
+	$(Q)$(RV_CC) $(RV_FLAGS) $(DEPFLAGS) -c $< -o $@
+
+firmware-bench: deps $(GNP) $(BENCH_IMAGES) $(FW_SRCS:%.c=$(B)/rv32/%.o) \
+    $(EMU_DIR)/genomes/emu-rand1.json $(EMU_DIR)/genomes/emu-worst.json
+	@B=$(B) QEMU=$(QEMU) GENOME=$(GENOME) tests/test_emu_bench.sh
+	@$(RV_SIZE) -t $(FW_SRCS:%.c=$(B)/rv32/%.o) | \
+	    awk '/TOTALS/ {printf "RISC-V rv32imc core (-Os): text %d, data %d, bss %d bytes\n", $$1, $$2, $$3}'
+
+# ---- experiments: implementation phase and reproduce (issue 5) ---------------------
+
+HOST_SRCS += host_sim/cli/cmd_eval.c
+
+# make reproduce RESULTS=<name>: the paper's experiment into results/<name>
+# (host_sim/reproduce.sh says what each stage does).  Resumable: run it
+# again after an interruption.  Scale knobs: RUNS, GENERATIONS, POPULATION,
+# REPS, IMPL_STEPS, CASES, SEED, THREADS.
+RESULTS ?= paper
+REPRO_VARS = RESULTS=results/$(RESULTS) GNP=$(GNP) PYTHON=$(PYTHON) \
+             $(foreach v,CASES RUNS GENERATIONS POPULATION REPS IMPL_STEPS SEED THREADS,\
+               $(if $($(v)),$(v)="$($(v))"))
+.PHONY: reproduce reproduce-quick analysis
+reproduce: deps $(GNP)
+	$(REPRO_VARS) host_sim/reproduce.sh
+
+# Every stage at a small scale: about 10 minutes on 2 cores.
+reproduce-quick: deps $(GNP)
+	$(MAKE) --no-print-directory reproduce RESULTS=$(if $(filter paper,$(RESULTS)),quick,$(RESULTS)) \
+	  RUNS=$(or $(RUNS),5) GENERATIONS=$(or $(GENERATIONS),40) POPULATION=$(or $(POPULATION),100) \
+	  REPS=$(or $(REPS),10)
+
+# Remake the tables, figures and report of results/<name> from its files.
+analysis: deps
+	$(PYTHON) analysis/analyze.py results/$(RESULTS)
 
 # ---- reports ------------------------------------------------------------------
 

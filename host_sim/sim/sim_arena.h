@@ -1,0 +1,95 @@
+/*
+ * sim_arena.h - arenas as data files: walls and named start poses.
+ *
+ * Format (text, one item per line, '#' starts a comment, blank lines are
+ * ignored; numbers are decimal, lengths in mm, headings in degrees
+ * counter-clockwise from +x; x right, y up):
+ *
+ *   gnp-arena 1                        first item: format and version
+ *   name training                      optional, [A-Za-z0-9_.-], <= 31 chars
+ *   boundary x0 y0 x1 y1 x2 y2 ...     the outer wall, a closed polygon
+ *                                      (>= 3 vertices, exactly one)
+ *   obstacle x0 y0 x1 y1 x2 y2 ...     a closed polygon inside (>= 3)
+ *   wall x0 y0 x1 y1 ...               an open polyline, e.g. a thin wall (>= 2)
+ *   start NAME x y heading_deg         a named start pose (>= 1)
+ *
+ * Walls are zero-thickness segments, solid from both sides.  The loader is
+ * strict: anything else fails with "file:line: what is wrong" and leaves
+ * the arena empty, never half-loaded.  Checked: the version, keywords, the
+ * count and syntax of numbers (finite, |v| <= 1e6), segments of at least
+ * 1 mm, no two segments crossing, capacities, names (unique starts), and
+ * that every start puts the whole robot inside the boundary, outside every
+ * obstacle and clear of every wall.
+ *
+ * The arena is a caller-owned struct of fixed capacity (no allocation); it
+ * is read-only once loaded and may be shared by any number of threads.
+ */
+#ifndef SIM_ARENA_H
+#define SIM_ARENA_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "sim/sim_robot.h"
+
+#define SIM_ARENA_FORMAT_VERSION 1
+#define SIM_ARENA_MAX_SEGMENTS 512
+#define SIM_ARENA_MAX_POLYS 64
+#define SIM_ARENA_MAX_STARTS 32
+#define SIM_ARENA_NAME_MAX 32 /* bytes, terminator included */
+#define SIM_ARENA_LINE_MAX 8192 /* bytes per line */
+#define SIM_ARENA_COORD_MAX 1.0e6 /* mm */
+#define SIM_ARENA_MIN_SEGMENT_MM 1.0
+
+typedef struct {
+    double ax, ay, bx, by; /* mm */
+    uint32_t line;         /* where it was defined, for messages */
+} sim_segment_t;
+
+typedef enum { SIM_POLY_BOUNDARY, SIM_POLY_OBSTACLE, SIM_POLY_WALL } sim_poly_kind_t;
+
+/* A boundary, obstacle or wall: segments first .. first + count - 1, in
+ * order (a closed polygon's last segment returns to its first vertex). */
+typedef struct {
+    sim_poly_kind_t kind;
+    uint32_t first, count;
+    uint32_t line;
+} sim_poly_t;
+
+typedef struct {
+    char name[SIM_ARENA_NAME_MAX];
+    sim_pose_t pose; /* heading in radians */
+    uint32_t line;
+} sim_start_t;
+
+typedef struct {
+    char name[SIM_ARENA_NAME_MAX];
+    uint32_t n_segments, n_polys, n_starts;
+    sim_segment_t segment[SIM_ARENA_MAX_SEGMENTS];
+    sim_poly_t poly[SIM_ARENA_MAX_POLYS];
+    sim_start_t start[SIM_ARENA_MAX_STARTS];
+    double min_x, min_y, max_x, max_y; /* bounding box of all walls */
+} sim_arena_t;
+
+/*
+ * Load an arena file.  Returns 0, or -1 with "path:line: message" (or
+ * "path: message" when the file cannot be read) in err; the arena is then
+ * zeroed.
+ */
+int sim_arena_load(sim_arena_t *arena, const char *path, char *err, size_t err_len);
+
+/* The same from text in memory; `source` names it in messages. */
+int sim_arena_parse(sim_arena_t *arena, const char *text, size_t len, const char *source, char *err,
+                    size_t err_len);
+
+/* The start pose called name, or NULL. */
+const sim_start_t *sim_arena_find_start(const sim_arena_t *arena, const char *name);
+
+/* Distance (mm) from a point to a segment. */
+double sim_segment_distance(const sim_segment_t *s, double x, double y);
+
+/* True when (x, y) lies inside the boundary and outside every obstacle
+ * (points exactly on a wall count as either). */
+int sim_arena_contains(const sim_arena_t *arena, double x, double y);
+
+#endif /* SIM_ARENA_H */

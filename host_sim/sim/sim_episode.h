@@ -1,0 +1,101 @@
+/*
+ * sim_episode.h - the one episode runner: a GNP-TSRL agent (the firmware
+ * core) driving the robot of a world for N steps.  The trainer, `gnp run`,
+ * the implementation-phase evaluation, the benchmark and the firmware trace
+ * recorder all call this, so they all see the same timing and reward.
+ *
+ * Timing of step t = 0 .. N-1 (reward of eq. (7) by the core's own
+ * gnp_reward_q12(), docs/simulator.md):
+ *
+ *   s(0) = read_ir()                                 at the start pose
+ *   step t:  (vR, vL)(t) = gnp_agent_step(agent, s(t), r(t-1))   r(-1) = 0
+ *            move the robot 100 ms with vL(t), vR(t)
+ *            s(t+1) = read_ir()           (with noise: what the robot sees)
+ *            r(t) = gnp_reward_q12(s(t+1), vR(t), vL(t))
+ *   fitness = (r(0) + ... + r(N-1)) / N / 4096     (eq. (8), a real number)
+ *
+ * r(t) uses the sensors after the move, so a robot computes it on board at
+ * the start of step t+1 from the values it reads anyway, and the agent
+ * learns from exactly what it would compute itself.
+ *
+ * Seeds: one 64-bit episode seed gives the noise PRNG (sim_rng_t, stream 0)
+ * and the agent's 32-bit PRNG seed (stream 1) through sim_seed_derive(), so
+ * an episode is a pure function of (world's arena, genome, learning, start,
+ * steps, sigma, seed), whatever thread runs it and whatever ran before.
+ */
+#ifndef SIM_EPISODE_H
+#define SIM_EPISODE_H
+
+#include <stdint.h>
+
+#include "gnp/gnp_agent.h"
+#include "gnp/gnp_genome.h"
+#include "sim/sim_world.h"
+
+/* What to run.  Fill with sim_episode_default() and change what you need. */
+typedef struct {
+    const gnp_genome_t *genome; /* must pass gnp_genome_validate() */
+    gnp_learning_t learn;
+    sim_pose_t start;
+    uint32_t steps;     /* N */
+    double noise_sigma; /* sensor noise, value units (paper: 50 in training) */
+    uint64_t seed;
+} sim_episode_t;
+
+/* The paper's training episode: 1000 steps, sigma 50, case A learning
+ * (epsilon 0.01, alpha 0.10, gamma 0.9, learning on), genome and start to
+ * be set by the caller. */
+sim_episode_t sim_episode_default(void);
+
+/* The agent's seed and the noise PRNG's seed of an episode seed. */
+uint32_t sim_episode_agent_seed(uint64_t seed);
+uint64_t sim_episode_noise_seed(uint64_t seed);
+
+/* For callers that draw the start pose from the episode seed too (stream 2):
+ * one of the arena's start poses, uniformly. */
+const sim_start_t *sim_episode_pick_start(const sim_arena_t *arena, uint64_t seed);
+
+/* One row per step t: what gnp_agent_step() was given and returned, and
+ * what it earned.  Replaying sensors[] and reward_in_q12 into a fresh agent
+ * (same genome, learning and sim_episode_agent_seed()) reproduces left and
+ * right exactly. */
+typedef struct {
+    uint32_t step;                 /* t */
+    double x, y, heading;          /* pose when s(t) was read (mm, mm, rad) */
+    uint16_t sensors[GNP_SENSORS]; /* s(t) as fed to gnp_agent_step() */
+    int16_t reward_in_q12;         /* r(t-1) as fed (0 at t = 0) */
+    int8_t left, right;            /* vL(t), vR(t) returned */
+    uint8_t contact;               /* 1 when a wall changed this step's motion */
+    int16_t reward_q12;            /* r(t), Q3.12 */
+    double reward;                 /* r(t) / 4096 */
+} sim_trace_row_t;
+
+typedef struct {
+    double fitness;            /* mean r(t), in [-1, 1] */
+    int64_t reward_sum_q12;    /* sum of r(t), Q3.12 */
+    uint32_t steps;
+    uint32_t contact_steps;    /* steps where a wall changed the motion */
+    uint32_t box2d_steps;      /* steps that needed Box2D */
+    sim_pose_t end;            /* pose after the last step */
+} sim_episode_result_t;
+
+typedef enum {
+    SIM_EPISODE_OK = 0,
+    SIM_EPISODE_BAD_ARGUMENT, /* world, ep or ep->genome is NULL */
+    SIM_EPISODE_BAD_GENOME,   /* genome or learning rejected: fault says why */
+    SIM_EPISODE_BAD_START     /* the start pose puts the robot over a wall or outside */
+} sim_episode_status_t;
+
+/*
+ * Run one episode in world (which is reset to ep->start first).
+ *   agent: NULL, or a caller-owned agent that receives the agent as it is
+ *          after the last step (Q values learned: gnp_agent_store_q()).
+ *   trace: NULL, or ep->steps rows.
+ *   result, fault: NULL or filled (fault: the core's check of the genome).
+ * Nothing runs unless it returns SIM_EPISODE_OK.
+ */
+sim_episode_status_t sim_episode_run(sim_world_t *world, const sim_episode_t *ep, gnp_agent_t *agent,
+                                     sim_trace_row_t *trace, sim_episode_result_t *result,
+                                     gnp_fault_t *fault);
+
+#endif /* SIM_EPISODE_H */

@@ -1,0 +1,40 @@
+/*
+ * sim_rng.h - the simulator's own pseudo-random numbers: sensor noise and
+ * seed derivation, one explicit state per episode.
+ *
+ * xoshiro256** (Blackman & Vigna 2018) seeded through splitmix64, and
+ * Gaussian deviates by Marsaglia's polar method (exact, no tables; one log
+ * and one sqrt per pair, the second deviate of a pair is kept in the state).
+ * There is no global state: every episode owns one sim_rng_t, seeded from the
+ * episode seed, so results never depend on which thread ran the episode.
+ * This is host-only code; the agent's own PRNG is the core's gnp_rng_t.
+ */
+#ifndef SIM_RNG_H
+#define SIM_RNG_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+typedef struct {
+    uint64_t s[4];
+    double spare;   /* the second deviate of the last polar pair */
+    bool has_spare;
+} sim_rng_t;
+
+/* splitmix64's output function applied to seed + stream * golden gamma:
+ * derives independent 64-bit seeds from one seed (stream 0, 1, 2, ...). */
+uint64_t sim_seed_derive(uint64_t seed, uint64_t stream);
+
+/* Seed from any 64-bit value (the four state words come from splitmix64, so
+ * the state is never all zero). */
+void sim_rng_seed(sim_rng_t *rng, uint64_t seed);
+
+uint64_t sim_rng_next(sim_rng_t *rng);
+
+/* Uniform double in [0, 1) with 53 random bits. */
+double sim_rng_unit(sim_rng_t *rng);
+
+/* Standard normal deviate N(0, 1). */
+double sim_rng_gauss(sim_rng_t *rng);
+
+#endif /* SIM_RNG_H */

@@ -1,0 +1,266 @@
+/* test_sim_episode.c - the episode runner: reward timing and eq. (7) at
+ * hand-computed points (C = 0 cases included), the trace carries exactly
+ * what the agent was fed (a fresh agent replays it), fitness is eq. (8). */
+#include "gnp_test_util.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "gnp/gnp_reward.h"
+#include "sim/sim_arena.h"
+#include "sim/sim_episode.h"
+#include "sim/sim_world.h"
+
+#define PI 3.14159265358979323846
+
+static sim_arena_t training, open_room;
+static gnp_genome_t genome;
+static sim_trace_row_t trace[1000];
+
+static int setup(void **state)
+{
+    const char *room = "gnp-arena 1\nboundary 0 0 2000 0 2000 2000 0 2000\nstart c 1000 1000 0\n";
+    char err[512] = "";
+    (void)state;
+    if (sim_arena_load(&training, SIM_ARENA_DIR "/training.arena", err, sizeof err) != 0 ||
+        sim_arena_parse(&open_room, room, strlen(room), "room", err, sizeof err) != 0) {
+        fprintf(stderr, "%s\n", err);
+        return -1;
+    }
+    return 0;
+}
+
+/* A genome that sets both wheels every step: 1 P left -> 2 P right -> 1. */
+static void constant_speed_genome(gnp_genome_t *g, int left, int right)
+{
+    unsigned ip;
+    test_genome_blank(g, 3);
+    for (ip = 0; ip < GNP_SUBNODES; ip++) {
+        g->node[1].sub[ip].function = GNP_WHEEL_LEFT;
+        g->node[1].sub[ip].param[GNP_PARAM_SPEED] = (int16_t)left;
+        g->node[2].sub[ip].function = GNP_WHEEL_RIGHT;
+        g->node[2].sub[ip].param[GNP_PARAM_SPEED] = (int16_t)right;
+        memset(g->node[1].sub[ip].branch[0].target, 2, sizeof g->node[1].sub[ip].branch[0].target);
+    }
+}
+
+static sim_episode_t episode(double x, double y, double heading_deg, uint32_t steps, double sigma)
+{
+    sim_episode_t ep = sim_episode_default();
+    ep.genome = &genome;
+    ep.start.x = x;
+    ep.start.y = y;
+    ep.start.heading = heading_deg * PI / 180;
+    ep.steps = steps;
+    ep.noise_sigma = sigma;
+    ep.seed = 42;
+    return ep;
+}
+
+static void test_defaults_are_the_papers(void **state)
+{
+    sim_episode_t ep = sim_episode_default();
+    (void)state;
+    assert_int_equal(ep.steps, 1000);
+    assert_true(ep.noise_sigma == 50.0);
+    assert_int_equal(ep.learn.epsilon, 328);  /* 0.01 */
+    assert_int_equal(ep.learn.alpha, 3277);   /* 0.10 */
+    assert_int_equal(ep.learn.gamma, 29491);  /* 0.90 */
+    assert_true(ep.learn.learning);
+}
+
+/* Along the south wall at 20 mm (s5 reads about 330): eq. (7) by hand. */
+static void test_reward_by_hand(void **state)
+{
+    sim_world_t *w = sim_world_create(&training);
+    sim_episode_result_t res;
+    sim_episode_t ep;
+    int t;
+    (void)state;
+    assert_non_null(w);
+    /* Straight at full speed: r = 20/20 * (1 - 0) = 1. */
+    constant_speed_genome(&genome, 10, 10);
+    ep = episode(100, SIM_ROBOT_RADIUS_MM + 20, 0, 20, 0);
+    assert_int_equal(sim_episode_run(w, &ep, NULL, trace, &res, NULL), SIM_EPISODE_OK);
+    for (t = 0; t < 20; t++) {
+        assert_true(trace[t].sensors[5] > 100 && trace[t].sensors[5] < 1000);
+        assert_int_equal(trace[t].reward_q12, 4096);
+        assert_true(trace[t].reward == 1.0);
+    }
+    assert_true(res.fitness == 1.0);
+    assert_int_equal(res.reward_sum_q12, 20 * 4096);
+    /* vR = 10, vL = 5: 15/20 * (1 - sqrt(5/20)) = 0.375 exactly. */
+    constant_speed_genome(&genome, 5, 10);
+    ep = episode(100, SIM_ROBOT_RADIUS_MM + 20, 0, 1, 0);
+    assert_int_equal(sim_episode_run(w, &ep, NULL, trace, &res, NULL), SIM_EPISODE_OK);
+    assert_int_equal(trace[0].right, 10);
+    assert_int_equal(trace[0].left, 5);
+    assert_int_equal(trace[0].reward_q12, 1536);
+    /* Backwards: -1. */
+    constant_speed_genome(&genome, -10, -10);
+    ep = episode(300, SIM_ROBOT_RADIUS_MM + 20, 0, 5, 0);
+    assert_int_equal(sim_episode_run(w, &ep, NULL, trace, &res, NULL), SIM_EPISODE_OK);
+    assert_int_equal(trace[4].reward_q12, -4096);
+    assert_true(res.fitness == -1.0);
+    /* vR = 0, vL = 10: 10/20 * (1 - sqrt(10/20)) = 0.146447 -> 600 / 4096. */
+    constant_speed_genome(&genome, 10, 0);
+    ep = episode(300, SIM_ROBOT_RADIUS_MM + 20, 0, 1, 0);
+    assert_int_equal(sim_episode_run(w, &ep, NULL, trace, &res, NULL), SIM_EPISODE_OK);
+    assert_int_equal(trace[0].reward_q12, (int)floor(0.5 * (1 - sqrt(0.5)) * 4096 + 0.5));
+    sim_world_destroy(w);
+}
+
+/* C = 0: no sensor above 100 (nothing near), or one at 1000 or more
+ * (touching): full speed earns nothing. */
+static void test_reward_c_zero(void **state)
+{
+    sim_world_t *w = sim_world_create(&open_room);
+    sim_episode_result_t res;
+    sim_episode_t ep;
+    int t;
+    (void)state;
+    assert_non_null(w);
+    constant_speed_genome(&genome, 10, 10);
+    ep = episode(1000, 1000, 0, 50, 0);
+    assert_int_equal(sim_episode_run(w, &ep, NULL, trace, &res, NULL), SIM_EPISODE_OK);
+    for (t = 0; t < 50; t++) {
+        assert_int_equal(trace[t].reward_q12, 0);
+    }
+    assert_true(res.fitness == 0.0);
+    /* Into the north wall from 173 mm: far (C = 0), then near (C = 1,
+     * r = 1), then pressed against it (front sensors 1023, C = 0). */
+    ep = episode(1000, 1800, 90, 40, 0);
+    assert_int_equal(sim_episode_run(w, &ep, NULL, trace, &res, NULL), SIM_EPISODE_OK);
+    {
+        int phase = 0; /* 0 far, 1 near, 2 touching */
+        int seen_near = 0;
+        for (t = 0; t + 1 < 40; t++) {
+            const uint16_t *next = trace[t + 1].sensors;
+            int near = gnp_reward_near_wall(next);
+            assert_int_equal(trace[t].reward_q12, near ? 4096 : 0);
+            if (phase == 0 && near) {
+                phase = 1;
+            } else if (phase == 1 && !near) {
+                phase = 2;
+            }
+            seen_near |= near;
+            /* Once near, never far again: the robot only gets closer. */
+            assert_true(phase != 2 || next[2] >= 1000 || next[3] >= 1000);
+        }
+        assert_true(seen_near && phase == 2);
+    }
+    assert_true(trace[0].reward_q12 == 0 && trace[39].contact == 1 && trace[39].sensors[2] == 1023);
+    sim_world_destroy(w);
+}
+
+/* What the trace says is what the agent got: r(t-1) fed at step t, r(t)
+ * computed from s(t+1) and the wheels of step t, fitness = mean r. */
+static void test_trace_is_consistent_and_replays(void **state)
+{
+    test_rng_t rng = {77};
+    sim_world_t *w = sim_world_create(&training);
+    sim_episode_result_t res;
+    sim_episode_t ep;
+    gnp_agent_t after, replay;
+    int64_t sum = 0;
+    uint32_t t;
+    int trial;
+    (void)state;
+    assert_non_null(w);
+    for (trial = 0; trial < 4; trial++) {
+        test_genome_random(&genome, GNP_MAX_NODES, &rng, 2000);
+        ep = episode(0, 0, 0, 1000, 50);
+        ep.start = training.start[trial].pose;
+        ep.seed = 1000u + (uint64_t)trial;
+        ep.learn.epsilon = GNP_P15_RATIO(15, 100);
+        ep.learn.alpha = GNP_P15_RATIO(70, 100);
+        assert_int_equal(sim_episode_run(w, &ep, &after, trace, &res, NULL), SIM_EPISODE_OK);
+        assert_int_equal(after.steps, 1000);
+        assert_int_equal(res.steps, 1000);
+        sum = 0;
+        assert_int_equal(gnp_agent_init(&replay, &genome, &ep.learn, sim_episode_agent_seed(ep.seed), NULL),
+                         GNP_OK);
+        for (t = 0; t < 1000; t++) {
+            gnp_wheels_t wh;
+            assert_int_equal(trace[t].step, t);
+            assert_int_equal(trace[t].reward_in_q12, t == 0 ? 0 : trace[t - 1].reward_q12);
+            if (t + 1 < 1000) {
+                assert_int_equal(trace[t].reward_q12,
+                                 gnp_reward_q12(trace[t + 1].sensors, trace[t].right, trace[t].left));
+            }
+            assert_true(trace[t].reward == (double)trace[t].reward_q12 / 4096.0);
+            sum += trace[t].reward_q12;
+            wh = gnp_agent_step(&replay, trace[t].sensors, trace[t].reward_in_q12);
+            assert_int_equal(wh.left, trace[t].left);
+            assert_int_equal(wh.right, trace[t].right);
+        }
+        assert_true(sum == res.reward_sum_q12);
+        assert_true(res.fitness == (double)sum / 4096.0 / 1000.0);
+        /* The agent handed back is the replayed one, learned Q values included. */
+        assert_memory_equal(after.q_sub, replay.q_sub, sizeof after.q_sub);
+        assert_memory_equal(after.q_conn, replay.q_conn, sizeof after.q_conn);
+        assert_true(res.end.x == sim_world_pose(w).x);
+    }
+    sim_world_destroy(w);
+}
+
+static void test_errors(void **state)
+{
+    sim_world_t *w = sim_world_create(&training);
+    sim_episode_t ep;
+    gnp_fault_t fault;
+    (void)state;
+    assert_non_null(w);
+    constant_speed_genome(&genome, 1, 1);
+    ep = episode(100, 100, 0, 10, 0);
+    assert_int_equal(sim_episode_run(NULL, &ep, NULL, NULL, NULL, NULL), SIM_EPISODE_BAD_ARGUMENT);
+    ep.genome = NULL;
+    assert_int_equal(sim_episode_run(w, &ep, NULL, NULL, NULL, &fault), SIM_EPISODE_BAD_ARGUMENT);
+    ep.genome = &genome;
+    genome.node[2].sub[0].param[GNP_PARAM_SPEED] = 11;
+    assert_int_equal(sim_episode_run(w, &ep, NULL, NULL, NULL, &fault), SIM_EPISODE_BAD_GENOME);
+    assert_int_equal(fault.status, GNP_ERR_PARAM_RANGE);
+    assert_int_equal(fault.node, 2);
+    genome.node[2].sub[0].param[GNP_PARAM_SPEED] = 1;
+    ep.learn.alpha = 40000;
+    assert_int_equal(sim_episode_run(w, &ep, NULL, NULL, NULL, &fault), SIM_EPISODE_BAD_GENOME);
+    assert_int_equal(fault.status, GNP_ERR_LEARNING_PARAM);
+    ep = episode(10, 100, 0, 10, 0); /* over the west wall */
+    assert_int_equal(sim_episode_run(w, &ep, NULL, NULL, NULL, &fault), SIM_EPISODE_BAD_START);
+    ep = episode(275, 200, 0, 10, 0); /* inside the box */
+    assert_int_equal(sim_episode_run(w, &ep, NULL, NULL, NULL, &fault), SIM_EPISODE_BAD_START);
+    sim_world_destroy(w);
+}
+
+static void test_seeds_and_start_picking(void **state)
+{
+    unsigned hits[SIM_ARENA_MAX_STARTS] = {0};
+    uint64_t s;
+    unsigned k;
+    (void)state;
+    assert_true(sim_episode_agent_seed(1) != sim_episode_agent_seed(2));
+    assert_true(sim_episode_noise_seed(1) != sim_episode_noise_seed(2));
+    assert_true(sim_episode_pick_start(&training, 5) == sim_episode_pick_start(&training, 5));
+    for (s = 0; s < 7000; s++) {
+        const sim_start_t *st = sim_episode_pick_start(&training, s);
+        hits[st - training.start]++;
+    }
+    for (k = 0; k < training.n_starts; k++) {
+        assert_true(hits[k] > 850 && hits[k] < 1150);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_defaults_are_the_papers),
+        cmocka_unit_test(test_reward_by_hand),
+        cmocka_unit_test(test_reward_c_zero),
+        cmocka_unit_test(test_trace_is_consistent_and_replays),
+        cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_seeds_and_start_picking),
+    };
+    return cmocka_run_group_tests(tests, setup, NULL);
+}

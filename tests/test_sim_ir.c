@@ -1,0 +1,225 @@
+/* test_sim_ir.c - the IR model: the response table, the cone of rays
+ * against walls at several distances and angles (compared with the table
+ * applied to the analytic geometry), noise and quantisation. */
+#include "gnp_test_util.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "sim/sim_arena.h"
+#include "sim/sim_ir.h"
+#include "sim/sim_world.h"
+
+#define PI 3.14159265358979323846
+
+static sim_arena_t arena;
+
+static void test_table_points(void **state)
+{
+    /* DESIGN.md's table, point by point. */
+    static const double d[] = {0, 5, 8, 10, 20, 30, 40, 50, 60, 70, 80, 90, 100};
+    static const double v[] = {1023, 1023, 1023, 1000, 450, 275, 190, 150, 125, 110, 100, 90, 80};
+    size_t k;
+    (void)state;
+    for (k = 0; k < sizeof d / sizeof d[0]; k++) {
+        assert_true(sim_ir_response(d[k]) == v[k]);
+    }
+    /* Linear in between, 0 beyond reach, 1023 when pressed into a wall. */
+    assert_true(fabs(sim_ir_response(9.0) - 1011.5) < 1e-12);
+    assert_true(fabs(sim_ir_response(15.0) - 725.0) < 1e-12);
+    assert_true(fabs(sim_ir_response(47.5) - 160.0) < 1e-12);
+    assert_true(fabs(sim_ir_response(95.0) - 85.0) < 1e-12);
+    assert_true(sim_ir_response(100.001) == 0.0);
+    assert_true(sim_ir_response(1e9) == 0.0);
+    assert_true(sim_ir_response(-3.0) == 1023.0);
+}
+
+static void test_rays_are_a_symmetric_weighting(void **state)
+{
+    sim_ir_ray_t r[SIM_IR_RAYS];
+    double total = 0.0;
+    int j;
+    (void)state;
+    sim_ir_rays(r);
+    for (j = 0; j < SIM_IR_RAYS; j++) {
+        total += r[j].weight;
+        assert_true(fabs(r[j].angle + r[SIM_IR_RAYS - 1 - j].angle) < 1e-15);
+        assert_true(fabs(r[j].weight - r[SIM_IR_RAYS - 1 - j].weight) < 1e-15);
+        assert_true(fabs(r[j].angle) <= SIM_IR_HALF_CONE + 1e-15);
+    }
+    assert_true(fabs(total - 1.0) < 1e-12);
+}
+
+/* A 4 x 2 m room: the robot sits near the middle of its north wall
+ * (y = 2000), every other wall beyond sensing range. */
+static sim_world_t *room(void)
+{
+    const char *text = "gnp-arena 1\nboundary 0 0 4000 0 4000 2000 0 2000\nstart c 2000 1000 0\n";
+    char err[256] = "";
+    sim_world_t *w;
+    if (sim_arena_parse(&arena, text, strlen(text), "room", err, sizeof err) != 0) {
+        fail_msg("%s", err);
+    }
+    w = sim_world_create(&arena);
+    assert_non_null(w);
+    return w;
+}
+
+/* What sensor k should read with the robot at (x, y, h) below the wall
+ * y = wall_y: each ray from the sensor's mount at angle h + mount + a_j
+ * meets the wall at t = (wall_y - my) / sin(angle); it reads
+ * table(t cos a_j), weighted. */
+static double expected(int k, double x, double y, double h, double wall_y)
+{
+    const sim_mount_t *m = &sim_khepera_sensors[k];
+    sim_ir_ray_t r[SIM_IR_RAYS];
+    double mx = x + cos(h) * m->x - sin(h) * m->y;
+    double my = y + sin(h) * m->x + cos(h) * m->y;
+    double v = 0.0;
+    int j;
+    (void)mx;
+    sim_ir_rays(r);
+    for (j = 0; j < SIM_IR_RAYS; j++) {
+        double s = sin(h + m->angle + r[j].angle);
+        if (s > 1e-9) {
+            double t = (wall_y - my) / s;
+            v += r[j].weight * sim_ir_response(t * cos(r[j].angle));
+        }
+    }
+    return v;
+}
+
+static void test_facing_a_wall_reads_the_table(void **state)
+{
+    static const double dist[] = {1, 5, 8, 9, 10, 15, 20, 25, 35, 50, 65, 80, 95, 99.5};
+    sim_world_t *w = room();
+    double value[GNP_SENSORS];
+    size_t k;
+    (void)state;
+    for (k = 0; k < sizeof dist / sizeof dist[0]; k++) {
+        /* Facing north: the front sensors s2, s3 (27 mm forward) at dist. */
+        sim_pose_t p;
+        p.x = 2000;
+        p.y = 2000 - 27 - dist[k];
+        p.heading = PI / 2;
+        assert_int_equal(sim_world_reset(w, p), 0);
+        sim_world_sense(w, value);
+        assert_true(fabs(value[2] - sim_ir_response(dist[k])) < 1e-9);
+        assert_true(fabs(value[3] - sim_ir_response(dist[k])) < 1e-9);
+        /* The back sensors see nothing. */
+        assert_true(value[6] == 0.0 && value[7] == 0.0);
+    }
+    sim_world_destroy(w);
+}
+
+static void test_wall_at_angles_and_distances(void **state)
+{
+    static const double gap[] = {5, 12, 20, 40, 70, 90};
+    static const double turn_deg[] = {-60, -45, -30, -15, 0, 10, 25, 40, 60, 80};
+    sim_world_t *w = room();
+    double value[GNP_SENSORS];
+    size_t a, g;
+    int k;
+    (void)state;
+    for (a = 0; a < sizeof turn_deg / sizeof turn_deg[0]; a++) {
+        for (g = 0; g < sizeof gap / sizeof gap[0]; g++) {
+            /* Every sensor, with the body's nearest point gap mm from the
+             * wall and the robot turned by turn_deg from facing it. */
+            sim_pose_t p;
+            p.x = 2000;
+            p.y = 2000 - SIM_ROBOT_RADIUS_MM - gap[g];
+            p.heading = PI / 2 + turn_deg[a] * PI / 180;
+            assert_int_equal(sim_world_reset(w, p), 0);
+            sim_world_sense(w, value);
+            for (k = 0; k < GNP_SENSORS; k++) {
+                double e = expected(k, p.x, p.y, p.heading, 2000);
+                if (fabs(value[k] - e) > 1e-6) {
+                    fail_msg("sensor %d, turn %g deg, gap %g mm: %.9f, expected %.9f", k,
+                             turn_deg[a], gap[g], value[k], e);
+                }
+            }
+        }
+    }
+    sim_world_destroy(w);
+}
+
+static void test_side_sensor_reads_less_at_an_angle(void **state)
+{
+    /* s0 looks left (85 deg): with the wall on the left at 30 mm, the reading
+     * falls as the robot turns away, and reaches 0 out of reach. */
+    sim_world_t *w = room();
+    double value[GNP_SENSORS], last = 2000;
+    int deg;
+    (void)state;
+    for (deg = 0; deg <= 60; deg += 10) {
+        sim_pose_t p;
+        p.x = 2000;
+        p.y = 2000 - 24.5 - 30;
+        p.heading = -(double)deg * PI / 180;
+        assert_int_equal(sim_world_reset(w, p), 0);
+        sim_world_sense(w, value);
+        assert_true(value[0] < last);
+        last = value[0];
+    }
+    sim_world_destroy(w);
+}
+
+static void test_quantise(void **state)
+{
+    sim_rng_t rng;
+    double sum = 0, sum2 = 0;
+    int k, zeros = 0, n = 20000;
+    (void)state;
+    assert_int_equal(sim_ir_quantise(10.5, 0, NULL), 11);
+    assert_int_equal(sim_ir_quantise(10.499, 0, NULL), 10);
+    assert_int_equal(sim_ir_quantise(-4, 0, NULL), 0);
+    assert_int_equal(sim_ir_quantise(1022.6, 0, NULL), 1023);
+    assert_int_equal(sim_ir_quantise(5000, 0, NULL), 1023);
+    assert_int_equal(sim_ir_quantise(NAN, 0, NULL), 0);
+    sim_rng_seed(&rng, 7);
+    for (k = 0; k < n; k++) {
+        double v = sim_ir_quantise(500.0, 50.0, &rng);
+        sum += v;
+        sum2 += v * v;
+    }
+    /* mean 500 +- 4 standard errors (0.35), sd 50 +- 1.5 */
+    assert_true(fabs(sum / n - 500.0) < 1.5);
+    assert_true(fabs(sqrt(sum2 / n - (sum / n) * (sum / n)) - 50.0) < 1.5);
+    for (k = 0; k < n; k++) {
+        zeros += sim_ir_quantise(0.0, 50.0, &rng) == 0;
+    }
+    /* Clamped at 0: P(N < 0.5 / 50) = 0.504 */
+    assert_true(fabs((double)zeros / n - 0.504) < 0.015);
+}
+
+static void test_gauss_moments(void **state)
+{
+    sim_rng_t rng;
+    double sum = 0, sum2 = 0, sum4 = 0;
+    int k, n = 100000;
+    (void)state;
+    sim_rng_seed(&rng, 12345);
+    for (k = 0; k < n; k++) {
+        double g = sim_rng_gauss(&rng);
+        sum += g;
+        sum2 += g * g;
+        sum4 += g * g * g * g;
+    }
+    assert_true(fabs(sum / n) < 0.015);
+    assert_true(fabs(sum2 / n - 1.0) < 0.02);
+    assert_true(fabs(sum4 / n - 3.0) < 0.1);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_table_points),
+        cmocka_unit_test(test_rays_are_a_symmetric_weighting),
+        cmocka_unit_test(test_facing_a_wall_reads_the_table),
+        cmocka_unit_test(test_wall_at_angles_and_distances),
+        cmocka_unit_test(test_side_sensor_reads_less_at_an_angle),
+        cmocka_unit_test(test_quantise),
+        cmocka_unit_test(test_gauss_moments),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,182 @@
+/* test_sim_world.c - property tests of the world: whatever the wheel
+ * speeds, the robot never ends inside a wall or outside the arena and its
+ * centre never crosses a wall; the free path and Box2D give the same
+ * trajectory; a reset forgets the past. */
+#include "gnp_test_util.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "sim/sim_arena.h"
+#include "sim/sim_world.h"
+
+/* Box2D's time of impact stops the robot's disc within 0.125 mm of a wall
+ * (a quarter of its linear slop): the deepest a robot may ever be in one. */
+#define MAX_OVERLAP_MM 0.2
+
+static sim_arena_t arenas[2];
+static const char *const arena_files[2] = {SIM_ARENA_DIR "/training.arena",
+                                           SIM_ARENA_DIR "/implementation.arena"};
+
+static int setup(void **state)
+{
+    char err[512] = "";
+    int k;
+    (void)state;
+    for (k = 0; k < 2; k++) {
+        if (sim_arena_load(&arenas[k], arena_files[k], err, sizeof err) != 0) {
+            fprintf(stderr, "%s\n", err);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* Proper crossing of p->q with segment s (touching does not count). */
+static int crosses(const sim_segment_t *s, double px, double py, double qx, double qy)
+{
+    double d1 = (qx - px) * (s->ay - py) - (qy - py) * (s->ax - px);
+    double d2 = (qx - px) * (s->by - py) - (qy - py) * (s->bx - px);
+    double d3 = (s->bx - s->ax) * (py - s->ay) - (s->by - s->ay) * (px - s->ax);
+    double d4 = (s->bx - s->ax) * (qy - s->ay) - (s->by - s->ay) * (qx - s->ax);
+    return ((d1 < 0 && d2 > 0) || (d1 > 0 && d2 < 0)) && ((d3 < 0 && d4 > 0) || (d3 > 0 && d4 < 0));
+}
+
+/* Random episodes: speeds held for a random number of steps (so the robot
+ * really drives into walls and along them, into corners, backwards), from
+ * every start pose of both arenas. */
+static void test_never_inside_a_wall(void **state)
+{
+    test_rng_t rng = {2026};
+    double worst = 1e9;
+    uint64_t contacts = 0;
+    int a;
+    (void)state;
+    for (a = 0; a < 2; a++) {
+        const sim_arena_t *ar = &arenas[a];
+        sim_world_t *w = sim_world_create(ar);
+        unsigned ep;
+        assert_non_null(w);
+        for (ep = 0; ep < 40; ep++) {
+            int t, left = 0, right = 0, hold = 0;
+            assert_int_equal(sim_world_reset(w, ar->start[ep % ar->n_starts].pose), 0);
+            for (t = 0; t < 600; t++) {
+                sim_pose_t p0 = sim_world_pose(w), p1;
+                uint32_t k;
+                if (hold-- <= 0) {
+                    left = test_rng_int(&rng, -10, 10);
+                    right = test_rng_int(&rng, -10, 10);
+                    if (test_rng_int(&rng, 0, 3) == 0) {
+                        right = left; /* straight runs hit walls head on */
+                    }
+                    hold = test_rng_int(&rng, 1, 40);
+                }
+                sim_world_step(w, left, right);
+                p1 = sim_world_pose(w);
+                assert_true(sim_arena_contains(ar, p1.x, p1.y));
+                for (k = 0; k < ar->n_segments; k++) {
+                    double d = sim_segment_distance(&ar->segment[k], p1.x, p1.y);
+                    worst = fmin(worst, d);
+                    if (d < SIM_ROBOT_RADIUS_MM - MAX_OVERLAP_MM ||
+                        crosses(&ar->segment[k], p0.x, p0.y, p1.x, p1.y)) {
+                        fail_msg("arena %d episode %u step %d: centre %.3f mm from the wall of "
+                                 "line %u",
+                                 a, ep, t, d, (unsigned)ar->segment[k].line);
+                    }
+                }
+            }
+            contacts += sim_world_stats(w).contact_steps;
+        }
+        sim_world_destroy(w);
+    }
+    /* The property was exercised: many steps against walls. */
+    assert_true(contacts > 2000);
+    /* ... and the robot did reach walls (it rests 1 mm off them). */
+    assert_true(worst < SIM_ROBOT_RADIUS_MM + 1.01);
+}
+
+/* Forcing every step through Box2D gives the same trajectory, bit for bit:
+ * the free path is an optimisation, not a different model. */
+static void test_free_path_equals_box2d(void **state)
+{
+    test_rng_t rng = {99};
+    sim_world_t *fast = sim_world_create(&arenas[0]);
+    sim_world_t *slow = sim_world_create(&arenas[0]);
+    int ep;
+    (void)state;
+    assert_non_null(fast);
+    assert_non_null(slow);
+    sim_world_force_box2d(slow, true);
+    for (ep = 0; ep < 10; ep++) {
+        int t, left = 0, right = 0, hold = 0;
+        sim_pose_t start = arenas[0].start[(unsigned)ep % arenas[0].n_starts].pose;
+        assert_int_equal(sim_world_reset(fast, start), 0);
+        assert_int_equal(sim_world_reset(slow, start), 0);
+        for (t = 0; t < 400; t++) {
+            sim_pose_t a, b;
+            if (hold-- <= 0) {
+                left = test_rng_int(&rng, -10, 10);
+                right = test_rng_int(&rng, -10, 10);
+                hold = test_rng_int(&rng, 1, 30);
+            }
+            sim_world_step(fast, left, right);
+            sim_world_step(slow, left, right);
+            a = sim_world_pose(fast);
+            b = sim_world_pose(slow);
+            if (memcmp(&a, &b, sizeof a) != 0) {
+                fail_msg("episode %d step %d: free path (%.9f, %.9f), Box2D (%.9f, %.9f)", ep, t, a.x,
+                         a.y, b.x, b.y);
+            }
+        }
+    }
+    assert_true(sim_world_stats(slow).box2d_steps == 400);
+    assert_true(sim_world_stats(fast).box2d_steps < 400);
+    sim_world_destroy(fast);
+    sim_world_destroy(slow);
+}
+
+/* The same speeds from the same pose give the same poses, whatever the
+ * world ran before (Box2D's state is rebuilt by reset). */
+static void test_reset_forgets_history(void **state)
+{
+    sim_world_t *w = sim_world_create(&arenas[1]);
+    sim_pose_t first[300];
+    test_rng_t rng;
+    int round, t;
+    (void)state;
+    assert_non_null(w);
+    for (round = 0; round < 3; round++) {
+        if (round == 1) {
+            /* Something else in between: scrape along walls. */
+            assert_int_equal(sim_world_reset(w, arenas[1].start[3].pose), 0);
+            for (t = 0; t < 500; t++) {
+                sim_world_step(w, 10, 7);
+            }
+        }
+        rng.s = 5;
+        assert_int_equal(sim_world_reset(w, arenas[1].start[0].pose), 0);
+        for (t = 0; t < 300; t++) {
+            sim_pose_t p;
+            int l = test_rng_int(&rng, -2, 10), r = test_rng_int(&rng, -2, 10);
+            sim_world_step(w, l, r);
+            p = sim_world_pose(w);
+            if (round == 0) {
+                first[t] = p;
+            } else if (memcmp(&p, &first[t], sizeof p) != 0) {
+                fail_msg("round %d step %d differs after a reset", round, t);
+            }
+        }
+    }
+    sim_world_destroy(w);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_never_inside_a_wall),
+        cmocka_unit_test(test_free_path_equals_box2d),
+        cmocka_unit_test(test_reset_forgets_history),
+    };
+    return cmocka_run_group_tests(tests, setup, NULL);
+}
