@@ -196,9 +196,12 @@ static void test_overrides_and_checks(void **state)
     assert_non_null(strstr(err, "outside"));
 
     ga_config_default(&c);
-    c.tournament = 301;
-    assert_int_equal(ga_config_check(&c, err, sizeof err), -1);
+    assert_int_equal(ga_config_set(&c, "ga.tournament", "0", err, sizeof err), -1);
     assert_non_null(strstr(err, "ga.tournament"));
+    /* Drawn with replacement: a tournament larger than the population is
+     * well defined. */
+    c.population = 5;
+    assert_int_equal(ga_config_check(&c, err, sizeof err), 0);
     ga_config_default(&c);
     c.judgment_nodes = 50;
     assert_int_equal(ga_config_check(&c, err, sizeof err), -1);

@@ -35,8 +35,8 @@ printf '[ga]\npc = 0.1\npm = 1.5\n' > "$dir/bad.ini"
 expect_bad "$dir/bad.ini:3: [ga] pm" --config "$dir/bad.ini" --run "$dir/r"
 printf '[episode]\narena = %s/missing.arena\n' "$dir" > "$dir/arena.ini"
 expect_bad "missing.arena" --config "$dir/arena.ini" --run "$dir/r"
-printf '[ga]\npopulation = 5\ntournament = 7\n' > "$dir/tour.ini"
-expect_bad "ga.tournament" --config "$dir/tour.ini" --run "$dir/r"
+printf '[ga]\npopulation = 5\ntournament = 0\n' > "$dir/tour.ini"
+expect_bad "tour.ini:3: [ga] tournament" --config "$dir/tour.ini" --run "$dir/r"
 [ ! -e "$dir/r" ] || fail "a refused run created its run directory"
 
 # A finished run is not overwritten, by mistake or by another preset.

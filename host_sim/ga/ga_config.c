@@ -63,7 +63,7 @@ static const setting_t settings[] = {
     {"ga", "mutation", T_U32, OFF(mutation), 0, 100000, NULL,
      "offspring by mutation (paper: 179); scaled for another population"},
     {"ga", "tournament", T_U32, OFF(tournament), 1, 100000, NULL,
-     "tournament size (paper: 7)"},
+     "tournament size (paper: 7); drawn with replacement, so it may exceed the population"},
     {"ga", "pc", T_REAL, OFF(pc), 0, 1, NULL,
      "crossover: probability that each node is exchanged (paper: 0.1)"},
     {"ga", "pm", T_REAL, OFF(pm), 0, 1, NULL,
@@ -465,11 +465,6 @@ int ga_config_check(const ga_config_t *cfg, char *err, size_t err_len)
                 cfg->population);
         return -1;
     }
-    if (cfg->tournament > cfg->population) {
-        set_err(err, err_len, "ga.tournament = %u is larger than ga.population = %u",
-                cfg->tournament, cfg->population);
-        return -1;
-    }
     if (!valid_name(cfg->name, 1)) {
         set_err(err, err_len, "run.name = '%s': use 1..63 of A-Z a-z 0-9 _ -", cfg->name);
         return -1;
@@ -480,6 +475,11 @@ int ga_config_check(const ga_config_t *cfg, char *err, size_t err_len)
     }
     if (cfg->arena[0] == '\0') {
         set_err(err, err_len, "episode.arena is empty");
+        return -1;
+    }
+    /* The effective configuration must read back (INI lines <= 198). */
+    if (strlen(cfg->arena) > 180) {
+        set_err(err, err_len, "episode.arena: path longer than 180 characters");
         return -1;
     }
     if (cfg->start[0] == '\0') {
