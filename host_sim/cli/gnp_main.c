@@ -21,6 +21,8 @@ static const cli_command_t commands[] = {
     {"train", cmd_train, "evolve GNP-TSRL genomes: run directory with log, checkpoints, best genome"},
     {"export", cmd_export, "genome file -> C header for the firmware (genomes/<name>.h)"},
     {"validate", cmd_validate, "load and check genome files, print a summary of each"},
+    {"record", cmd_record, "write a sensor trace for replay on the host and in QEMU"},
+    {"replay", cmd_replay, "replay a trace through the control step, write wheels and Q tables"},
 };
 
 static void usage(FILE *out)
