@@ -1,8 +1,9 @@
 #!/bin/sh
 # test_emu.sh - the firmware is bit-identical to the host (issue 6).
 #
-# For several traces (learning on and off, both training cases, extreme
-# rates, an ablation, an empty trace) and two genomes: replay on the host
+# For several traces (synthetic: learning on and off, both training cases,
+# extreme rates, an ablation, an empty trace; simulated episodes, learning
+# on and off) and two genomes: replay on the host
 # (gnp replay) and in QEMU on microbit (Cortex-M0) and mps2-an385
 # (Cortex-M3), compare the result files byte for byte and check QEMU's exit
 # status.  Then the boot check: the same images with one byte of the genome
@@ -80,6 +81,15 @@ for n in a-learn a-nolearn b-learn extremes ablation empty; do
     compare $n emu-rand1
 done
 compare other-genome emu-rand2
+# Simulated episodes (gnp record --arena), learning on and off: what a
+# robot would really see, with the simulator's noise and rewards.
+ARENA=$ROOT/host_sim/arenas/training.arena
+for spec in "sim-learn south_east on" "sim-nolearn east_north off"; do
+    set -- $spec
+    "$GNP" record --genome "$ROOT/$B/emu/genomes/emu-rand1.json" --arena "$ARENA" --start "$2" \
+        --learning "$3" --steps 1000 --seed 11 -o "$dir/$1.trace" || fail "gnp record --arena $1"
+    compare "$1" emu-rand1
+done
 
 # Learning must have moved the Q tables (else the comparison proves less).
 size_learn=$(wc -c <"$dir/a-learn.host")

@@ -102,7 +102,10 @@ def worst_path(root, frames, edges, indirect, libgcc, linked):
             if callee == "__indirect_call":
                 if short(fn) not in indirect:
                     raise ReportError(f"{short(fn)} calls through a pointer: pass --indirect {short(fn)}=TARGETS")
-                targets = indirect[short(fn)]
+                # Callbacks are usually static: find their full titles.
+                targets = [t for name in indirect[short(fn)] for t in frames if short(t) == name]
+                if len(targets) != len(indirect[short(fn)]):
+                    raise ReportError(f"--indirect {short(fn)}: {indirect[short(fn)]} not all in the call graph")
             else:
                 targets = [callee]
             for t in targets:

@@ -1,0 +1,75 @@
+#!/bin/sh
+# test_emu_bench.sh - instructions per control step on the emulated
+# Cortex-M0 (microbit) and Cortex-M3 (mps2-an385), run by make firmware-bench.
+#
+# QEMU runs with -icount shift=10,align=off,sleep=off: every instruction
+# advances virtual time by 2^10 ns, so SysTick (processor clock) counts
+# 16.384 ticks per instruction on microbit (16 MHz) and 25.6 on mps2
+# (25 MHz), repeatable to the instruction (docs/firmware.md).  The bench
+# image reads SysTick just before and after each gnp_control_step() (the
+# core's step plus the stopped-robot test, about 6 instructions) and
+# subtracts the cost of an empty measurement.  SysTick is 24 bits: one
+# step may take at most 2^24 ticks (about 1 million instructions), far
+# above the worst case.
+#
+# Traces: synthetic (gnp record --synthetic), long, learning on and off, for
+# a random 61-node genome, for the worst case of the core's work bound
+# (only judgment nodes, epsilon 1 so that both stages always draw twice),
+# and for GENOME if genomes/$GENOME.json exists.  The bench images also
+# write the replay result, which must equal the host's.
+set -u
+B=${B:-build}
+QEMU=${QEMU:-qemu-system-arm}
+ROOT=$(pwd)
+GNP=$ROOT/$B/gnp
+STEPS=${BENCH_STEPS:-20000}
+dir=$(mktemp -d "${TMPDIR:-/tmp}/gnp_bench.XXXXXX")
+trap 'rm -rf "$dir"' EXIT
+status=0
+
+# bench LABEL TAG GENOME_JSON RECORD_ARGS...
+bench() {
+    label=$1
+    tag=$2
+    genome=$3
+    shift 3
+    "$GNP" record --genome "$genome" --synthetic --steps "$STEPS" -o "$dir/t.trace" "$@" || { status=1; return; }
+    "$GNP" replay --genome "$genome" -o "$dir/host.res" "$dir/t.trace" || { status=1; return; }
+    for t in microbit mps2; do
+        case $t in
+        microbit) machine=microbit; per=16.384 ;;
+        mps2) machine=mps2-an385; per=25.6 ;;
+        esac
+        line=$(cd "$dir" && timeout 300 "$QEMU" -M $machine -icount shift=10,align=off,sleep=off \
+            -nographic -monitor none -serial none \
+            -semihosting-config enable=on,target=native,arg=emu_replay,arg=t.trace,arg=emu.res \
+            -kernel "$ROOT/$B/fw/$t/$tag/bench.elf" 2>&1)
+        rc=$?
+        if [ $rc -ne 0 ] || ! cmp -s "$dir/host.res" "$dir/emu.res"; then
+            echo "firmware-bench: $label on $t: exit $rc or result differs from the host: $line" >&2
+            status=1
+            continue
+        fi
+        printf '%s\n' "$line" | awk -v m="$t" -v l="$label" -v per="$per" '/^bench:/ {
+            for (k = 2; k < NF; k += 2) v[$k] = $(k + 1)
+            sum = v["sum_ticks_hi"] * 4294967296 + v["sum_ticks_lo"]
+            printf "  %-9s %-34s %6d  %7.1f %6.0f %6.0f\n", m, l, v["steps"],
+                   sum / v["steps"] / per, v["max_ticks"] / per, v["min_ticks"] / per }'
+    done
+}
+
+echo "firmware-bench: instructions per control step (QEMU -icount, SysTick), $STEPS steps a trace"
+printf '  %-9s %-34s %6s  %7s %6s %6s\n' machine trace steps mean max min
+R1=$ROOT/$B/emu/genomes/emu-rand1.json
+W=$ROOT/$B/emu/genomes/emu-worst.json
+bench "random genome, learning on (A)" t-emu-rand1 "$R1" --seed 1
+bench "random genome, learning off" t-emu-rand1 "$R1" --seed 2 --learning off
+bench "random genome, learning on (B)" t-emu-rand1 "$R1" --seed 3 --epsilon 0.15 --alpha 0.70
+bench "worst case, eps 1, learning on" t-emu-worst "$W" --seed 4 --epsilon 1
+bench "worst case, eps 1, learning off" t-emu-worst "$W" --seed 5 --epsilon 1 --learning off
+if [ -n "${GENOME:-}" ] && [ -f "$ROOT/genomes/$GENOME.json" ]; then
+    G=$ROOT/genomes/$GENOME.json
+    bench "$GENOME, learning on (A)" "g-$GENOME" "$G" --seed 1
+    bench "$GENOME, learning off" "g-$GENOME" "$G" --seed 2 --learning off
+fi
+exit $status
