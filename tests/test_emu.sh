@@ -204,5 +204,22 @@ else
     fail "robot image over budget or stack not bounded: $(cat "$dir/report")"
 fi
 
+# ... and the check bites: the same image against a 4 KB flash budget fails.
+if "$PYTHON" firmware/port/fw_report.py --name robot --elf "$robot/robot.elf" --size arm-none-eabi-size \
+    --nm arm-none-eabi-nm --indirect gnp_agent_step= --flash-budget 4096 --ram-budget 4096 \
+    "$robot/robot.ci" $(find "$B/fw/robot/firmware" -name '*.ci') >"$dir/report" 2>&1; then
+    fail "a 4 KB flash budget was accepted: $(cat "$dir/report")"
+else
+    ok
+fi
+# ... and an unresolved call through a pointer is refused, not guessed.
+if ! "$PYTHON" firmware/port/fw_report.py --name robot --elf "$robot/robot.elf" --size arm-none-eabi-size \
+    --nm arm-none-eabi-nm "$robot/robot.ci" $(find "$B/fw/robot/firmware" -name '*.ci') >"$dir/report" 2>&1 &&
+    grep -q "calls through a pointer" "$dir/report"; then
+    ok
+else
+    fail "an unresolved indirect call was accepted"
+fi
+
 echo "test_emu: $checks checks passed, $failures failed"
 [ "$failures" -eq 0 ]

@@ -33,7 +33,7 @@ bench() {
     tag=$2
     genome=$3
     shift 3
-    "$GNP" record --genome "$genome" --synthetic --steps "$STEPS" -o "$dir/t.trace" "$@" || { status=1; return; }
+    "$GNP" record --genome "$genome" -o "$dir/t.trace" "$@" || { status=1; return; }
     "$GNP" replay --genome "$genome" -o "$dir/host.res" "$dir/t.trace" || { status=1; return; }
     for t in microbit mps2; do
         case $t in
@@ -58,18 +58,24 @@ bench() {
     done
 }
 
-echo "firmware-bench: instructions per control step (QEMU -icount, SysTick), $STEPS steps a trace"
+echo "firmware-bench: instructions per control step (QEMU -icount, SysTick; synthetic traces $STEPS steps)"
 printf '  %-9s %-34s %6s  %7s %6s %6s\n' machine trace steps mean max min
 R1=$ROOT/$B/emu/genomes/emu-rand1.json
 W=$ROOT/$B/emu/genomes/emu-worst.json
-bench "random genome, learning on (A)" t-emu-rand1 "$R1" --seed 1
-bench "random genome, learning off" t-emu-rand1 "$R1" --seed 2 --learning off
-bench "random genome, learning on (B)" t-emu-rand1 "$R1" --seed 3 --epsilon 0.15 --alpha 0.70
-bench "worst case, eps 1, learning on" t-emu-worst "$W" --seed 4 --epsilon 1
-bench "worst case, eps 1, learning off" t-emu-worst "$W" --seed 5 --epsilon 1 --learning off
+S="--synthetic --steps $STEPS"
+bench "random genome, learning on (A)" t-emu-rand1 "$R1" $S --seed 1
+bench "random genome, learning off" t-emu-rand1 "$R1" $S --seed 2 --learning off
+bench "random genome, learning on (B)" t-emu-rand1 "$R1" $S --seed 3 --epsilon 0.15 --alpha 0.70
+bench "worst case, eps 1, learning on" t-emu-worst "$W" $S --seed 4 --epsilon 1
+bench "worst case, eps 1, learning off" t-emu-worst "$W" $S --seed 5 --epsilon 1 --learning off
 if [ -n "${GENOME:-}" ] && [ -f "$ROOT/genomes/$GENOME.json" ]; then
+    # The deployed case: the trained genome in the implementation arena,
+    # 3000 steps learning on-line (the paper's implementation phase), and
+    # the same without learning; then synthetic data for the same genome.
     G=$ROOT/genomes/$GENOME.json
-    bench "$GENOME, learning on (A)" "g-$GENOME" "$G" --seed 1
-    bench "$GENOME, learning off" "g-$GENOME" "$G" --seed 2 --learning off
+    A="--arena $ROOT/host_sim/arenas/implementation.arena --steps 3000"
+    bench "$GENOME, episode, learning on" "g-$GENOME" "$G" $A --seed 1
+    bench "$GENOME, episode, learning off" "g-$GENOME" "$G" $A --seed 1 --learning off
+    bench "$GENOME, synthetic, learning on" "g-$GENOME" "$G" $S --seed 1
 fi
 exit $status
