@@ -528,11 +528,16 @@ $(B)/rv32/%.o: %.c
 	$(call msg,CC-rv32,$<)
 	$(Q)$(RV_CC) $(RV_FLAGS) $(DEPFLAGS) -c $< -o $@
 
-firmware-bench: deps $(GNP) $(BENCH_IMAGES) $(FW_SRCS:%.c=$(B)/rv32/%.o) \
+$(B)/rv32/$(PORT)/gnp_mem.o: RV_FLAGS += -fno-tree-loop-distribute-patterns
+firmware-bench: deps $(GNP) $(BENCH_IMAGES) $(FW_SRCS:%.c=$(B)/rv32/%.o) $(B)/rv32/$(PORT)/gnp_mem.o \
     $(EMU_DIR)/genomes/emu-rand1.json $(EMU_DIR)/genomes/emu-worst.json
 	@B=$(B) QEMU=$(QEMU) GENOME=$(GENOME) tests/test_emu_bench.sh
 	@$(RV_SIZE) -t $(FW_SRCS:%.c=$(B)/rv32/%.o) | \
 	    awk '/TOTALS/ {printf "RISC-V rv32imc core (-Os): text %d, data %d, bss %d bytes\n", $$1, $$2, $$3}'
+	@# Linking proves the core needs nothing but itself, mem* and libgcc there too.
+	$(Q)$(RV_CC) $(RV_FLAGS) -Wl,-e,gnp_agent_step $(FW_SRCS:%.c=$(B)/rv32/%.o) \
+	    $(B)/rv32/$(PORT)/gnp_mem.o -lgcc -o $(B)/rv32/core.elf
+	@echo "RISC-V rv32imc core links with -nostdlib -lgcc: $(B)/rv32/core.elf"
 
 # ---- experiments: implementation phase and reproduce (issue 5) ---------------------
 
