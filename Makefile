@@ -30,7 +30,7 @@ endif
 
 # Debian packages the project needs (make deps installs the missing ones).
 DEPS_PKGS := libbox2d-dev libcmocka-dev libcjson-dev libinih-dev qemu-system-arm \
-             gcc-arm-none-eabi gcc-riscv64-unknown-elf python3-matplotlib python3-scipy python3-numpy graphviz
+             gcc-arm-none-eabi gcc-riscv64-unknown-elf python3-matplotlib python3-scipy python3-numpy graphviz valgrind
 
 # The firmware core's flags (STYLE.md): C99, warnings as errors.
 STRICT   := -std=c99 -pedantic -Wall -Wextra -Wconversion -Wshadow \
@@ -201,7 +201,7 @@ SIM_SRCS     := host_sim/sim/sim_rng.c host_sim/sim/sim_robot.c host_sim/sim/sim
                 host_sim/sim/sim_arena.c host_sim/sim/sim_world.c host_sim/sim/sim_episode.c \
                 host_sim/sim/sim_batch.c
 SIM_CXX_SRCS := host_sim/sim/sim_box2d.cpp
-HOST_SRCS     += $(SIM_SRCS)
+HOST_SRCS     += $(SIM_SRCS) host_sim/cli/cmd_run.c host_sim/cli/cmd_bench.c
 HOST_CXX_SRCS += $(SIM_CXX_SRCS)
 HOST_LIBS     += -lbox2d
 SIM_TEST_OBJS := $(SIM_SRCS:%.c=$(B)/test/%.o) $(SIM_CXX_SRCS:%.cpp=$(B)/test/%.o)
@@ -246,6 +246,30 @@ TEST_BINS += $(B)/sim-O0/tests/test_sim_determinism $(B)/sim-O2/tests/test_sim_d
 $(B)/test/tests/test_sim_%.o: TEST_CFLAGS += $(SIM_TEST_DEFS)
 # unit-test's own prerequisite list is expanded before this section.
 unit-test: $(SIM_TEST_BINS) $(B)/sim-O0/tests/test_sim_determinism $(B)/sim-O2/tests/test_sim_determinism
+
+# `make bench`: robot steps per second of the training workload (random
+# paper-shaped genomes, 8 noisy sensors, 1000-step episodes), one thread and
+# all cores; then instructions per robot step under callgrind, counting only
+# bench_measured_episodes() and what it calls (no start-up, no loading).
+# The hand-written wall follower is measured too when its genome exists.
+BENCH_EPISODES    ?= 200
+BENCH_CG_EPISODES ?= 50
+WALL_FOLLOWER     := genomes/wall_follower.json
+.PHONY: bench
+bench: $(GNP)
+	@$(GNP) bench --episodes $(BENCH_EPISODES)
+	@command -v valgrind >/dev/null || { echo "bench: valgrind is not installed (make deps)" >&2; exit 1; }
+	@mkdir -p $(B)/bench
+	@set -e; for g in random $(wildcard $(WALL_FOLLOWER)); do \
+	  if [ $$g = random ]; then opt=; else opt="--genome $$g"; fi; \
+	  valgrind --tool=callgrind --callgrind-out-file=$(B)/bench/callgrind.out \
+	    --toggle-collect=bench_measured_episodes $(GNP) bench --episodes $(BENCH_CG_EPISODES) \
+	    --single-only $$opt > $(B)/bench/callgrind.txt 2> $(B)/bench/callgrind.log; \
+	  steps=$$(sed -n 's/^single thread: \([0-9]*\) robot steps.*/\1/p' $(B)/bench/callgrind.txt); \
+	  ir=$$(sed -n 's/^summary: \([0-9]*\)$$/\1/p' $(B)/bench/callgrind.out); \
+	  sed -n "s/^  steps through/  ($$g genomes) steps through/p" $(B)/bench/callgrind.txt; \
+	  echo "callgrind ($$g genomes): $$ir instructions / $$steps robot steps = $$((ir / steps)) instructions per robot step"; \
+	done
 
 # ---- host_sim: genome files and export (host_sim/io) --------------------------
 #
@@ -490,10 +514,16 @@ FW_REPORTS := $(B)/fw/robot/g-$(GENOME)/robot.report $(B)/fw/microbit/g-$(GENOME
               $(B)/fw/mps2/g-$(GENOME)/replay.report
 
 .PHONY: firmware emu-test firmware-bench
+# The default genome is the one make train leaves; a fresh clone trains first.
 firmware: deps
-	@test -f $(GENOME_H) || test -f $(GENOME_H:.h=.json) || { \
-	    echo "make firmware: no genome $(GENOME_H) (nor $(GENOME_H:.h=.json)): run 'make train'" \
-	         "or pass GENOME=<name> for genomes/<name>.h" >&2; exit 2; }
+	@if [ ! -f $(GENOME_H) ] && [ ! -f $(GENOME_H:.h=.json) ]; then \
+	  if [ "$(GENOME)" = trained ]; then \
+	    echo "make firmware: no genomes/trained.h yet: running make train first" >&2; \
+	    $(MAKE) --no-print-directory train B=$(B) || exit 1; \
+	  else \
+	    echo "make firmware: no genome $(GENOME_H) (nor $(GENOME_H:.h=.json))" >&2; exit 2; \
+	  fi; \
+	fi
 	@$(MAKE) --no-print-directory $(FW_REPORTS)
 	@cat $(FW_REPORTS)
 

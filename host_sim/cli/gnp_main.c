@@ -23,6 +23,8 @@ static const cli_command_t commands[] = {
     {"validate", cmd_validate, "load and check genome files, print a summary of each"},
     {"record", cmd_record, "write a sensor trace for replay on the host and in QEMU"},
     {"replay", cmd_replay, "replay a trace through the control step, write wheels and Q tables"},
+    {"run", cmd_run, "run a genome in an arena for N steps, write the trajectory CSV"},
+    {"bench", cmd_bench, "robot steps per second of the training workload, 1 thread and all"},
 };
 
 static void usage(FILE *out)

@@ -58,5 +58,5 @@ uint16_t sim_ir_quantise(double value, double sigma, sim_rng_t *rng)
     if (v >= (double)GNP_SENSOR_MAX) {
         return GNP_SENSOR_MAX;
     }
-    return (uint16_t)floor(v + 0.5);
+    return (uint16_t)(v + 0.5); /* v > 0: truncation is floor */
 }

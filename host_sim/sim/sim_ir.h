@@ -27,9 +27,9 @@
 #include "sim/sim_rng.h"
 
 #ifndef SIM_IR_RAYS
-#define SIM_IR_RAYS 5
+#define SIM_IR_RAYS 3
 #endif
-#define SIM_IR_HALF_CONE (30.0 * 3.14159265358979323846 / 180.0) /* rad */
+#define SIM_IR_HALF_CONE (20.0 * 3.14159265358979323846 / 180.0) /* rad */
 #define SIM_IR_WEIGHT_SIGMA (15.0 * 3.14159265358979323846 / 180.0) /* rad */
 #define SIM_IR_REACH_MM 100.0
 

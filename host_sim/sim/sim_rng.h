@@ -3,8 +3,11 @@
  * seed derivation, one explicit state per episode.
  *
  * xoshiro256** (Blackman & Vigna 2018) seeded through splitmix64, and
- * Gaussian deviates by Marsaglia's polar method (exact, no tables; one log
- * and one sqrt per pair, the second deviate of a pair is kept in the state).
+ * Gaussian deviates by the ziggurat method (Marsaglia & Tsang 2000, with
+ * Doornik's 2005 fix of using separate bits for the layer and the
+ * abscissa): exact, and about 99 % of deviates cost one 64-bit draw, a
+ * table lookup and a compare.  Its 128-layer table is computed once per
+ * process (pthread_once) and is read-only afterwards.
  * There is no global state: every episode owns one sim_rng_t, seeded from the
  * episode seed, so results never depend on which thread ran the episode.
  * This is host-only code; the agent's own PRNG is the core's gnp_rng_t.
@@ -12,13 +15,10 @@
 #ifndef SIM_RNG_H
 #define SIM_RNG_H
 
-#include <stdbool.h>
 #include <stdint.h>
 
 typedef struct {
     uint64_t s[4];
-    double spare;   /* the second deviate of the last polar pair */
-    bool has_spare;
 } sim_rng_t;
 
 /* splitmix64's output function applied to seed + stream * golden gamma:

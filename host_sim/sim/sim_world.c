@@ -33,9 +33,14 @@ typedef struct {
     double ax, ay, ex, ey; /* start and direction (b - a) */
 } seg_t;
 
+/* A segment as one sensor sees it: a - m (m the sensor's mount), its
+ * direction e, and (a - m) x e. */
 typedef struct {
-    double ox, oy;   /* origin in the robot frame */
-    double dx, dy;   /* unit direction in the robot frame */
+    double wx, wy, ex, ey, we;
+} seen_t;
+
+typedef struct {
+    double dx, dy;   /* unit direction in the robot frame; origin RAY_BACK_MM behind the mount */
     double cosa;     /* cos of the angle off the sensor axis */
     double weight;
     double tmax;     /* beyond this the ray reads 0 */
@@ -53,6 +58,9 @@ struct sim_world {
     uint16_t *items;
     uint16_t *all; /* every segment: for a point off the grid */
     ray_t ray[GNP_SENSORS][SIM_IR_RAYS];
+    double mount[GNP_SENSORS][4]; /* x, y, axis cos, axis sin in the robot frame */
+    double fan_reach;             /* farthest a ray reads from its sensor's mount */
+    double sense_reach;           /* farthest a ray reads from the robot's centre */
     sim_motion_t motion[2 * GNP_SPEED_MAX + 1][2 * GNP_SPEED_MAX + 1];
     sim_pose_t pose;
     double ch, sh; /* cos and sin of pose.heading */
@@ -158,24 +166,29 @@ static void build_rays(sim_world_t *w, double *reach)
     int i, j;
     sim_ir_rays(rays);
     *reach = BOX2D_RADIUS_MM + SIM_STEP_MAX_MM + SIM_WORLD_CLEARANCE_MM;
+    w->fan_reach = 0.0;
     for (i = 0; i < GNP_SENSORS; i++) {
         const sim_mount_t *m = &sim_khepera_sensors[i];
+        w->mount[i][0] = m->x;
+        w->mount[i][1] = m->y;
+        w->mount[i][2] = cos(m->angle);
+        w->mount[i][3] = sin(m->angle);
         for (j = 0; j < SIM_IR_RAYS; j++) {
             ray_t *r = &w->ray[i][j];
             double a = m->angle + rays[j].angle;
-            double far;
             r->dx = cos(a);
             r->dy = sin(a);
-            r->ox = m->x - RAY_BACK_MM * r->dx;
-            r->oy = m->y - RAY_BACK_MM * r->dy;
             r->cosa = cos(rays[j].angle);
             r->weight = rays[j].weight;
             r->tmax = RAY_BACK_MM + SIM_IR_REACH_MM / r->cosa;
-            far = hypot(r->ox, r->oy) + r->tmax;
-            *reach = fmax(*reach, far);
+            w->fan_reach = fmax(w->fan_reach, r->tmax - RAY_BACK_MM);
+            w->sense_reach = fmax(w->sense_reach, hypot(m->x, m->y) + r->tmax - RAY_BACK_MM);
         }
     }
-    *reach += 1.0; /* margin for rounding */
+    /* A ray reads at most fan_reach from its mount, so nothing farther
+     * than |mount| + fan_reach from the centre (1 mm margin for rounding). */
+    w->sense_reach += 1.0;
+    *reach = fmax(*reach, w->sense_reach);
 }
 
 sim_world_t *sim_world_create(const sim_arena_t *arena)
@@ -331,27 +344,67 @@ bool sim_world_step(sim_world_t *w, int left, int right)
 void sim_world_sense(const sim_world_t *w, double value[GNP_SENSORS])
 {
     double x = w->pose.x, y = w->pose.y, ch = w->ch, sh = w->sh;
+    const double fan = w->fan_reach + 1.0;
     uint32_t n, k;
     const uint16_t *near = near_segments(w, x, y, &n);
+    const seg_t *vis[SIM_ARENA_MAX_SEGMENTS];
+    uint32_t n_vis = 0;
     int i, j;
-    for (i = 0; i < GNP_SENSORS; i++) {
+    /* The grid's lists hold for any heading and any point of a cell; keep
+     * the segments really within sensing range of this pose. */
+    for (k = 0; k < n; k++) {
+        const seg_t *s = &w->seg[near[k]];
+        if (seg_point_distance(s, x, y) <= w->sense_reach) {
+            vis[n_vis++] = s;
+        }
+    }
+    for (i = 0; i < GNP_SENSORS && n_vis > 0; i++) {
+        const double *mt = w->mount[i];
+        double mx = x + ch * mt[0] - sh * mt[1];
+        double my = y + sh * mt[0] + ch * mt[1];
+        double axx = ch * mt[2] - sh * mt[3];
+        double axy = sh * mt[2] + ch * mt[3];
+        seen_t sel[SIM_ARENA_MAX_SEGMENTS];
+        uint32_t n_sel = 0;
         double v = 0.0;
+        /* The segments this sensor can see: not wholly behind its rays'
+         * origins (RAY_BACK_MM behind the mount) and within the fan's reach
+         * of the mount.  Usually none or one. */
+        for (k = 0; k < n_vis; k++) {
+            const seg_t *s = vis[k];
+            double da = (s->ax - mx) * axx + (s->ay - my) * axy;
+            double db = da + s->ex * axx + s->ey * axy;
+            seen_t *e;
+            if ((da < -RAY_BACK_MM && db < -RAY_BACK_MM) || seg_point_distance(s, mx, my) > fan) {
+                continue;
+            }
+            e = &sel[n_sel++];
+            e->wx = s->ax - mx;
+            e->wy = s->ay - my;
+            e->ex = s->ex;
+            e->ey = s->ey;
+            e->we = e->wx * s->ey - e->wy * s->ex;
+        }
+        if (n_sel == 0) {
+            value[i] = 0.0;
+            continue;
+        }
         for (j = 0; j < SIM_IR_RAYS; j++) {
             const ray_t *ray = &w->ray[i][j];
-            double ox = x + ch * ray->ox - sh * ray->oy;
-            double oy = y + sh * ray->ox + ch * ray->oy;
             double dx = ch * ray->dx - sh * ray->dy;
             double dy = sh * ray->dx + ch * ray->dy;
             double best = ray->tmax;
-            for (k = 0; k < n; k++) {
-                const seg_t *s = &w->seg[near[k]];
-                /* o + t d = a + u e:  t = (w x e) / (d x e), u = (w x d) / (d x e),
-                 * w = a - o; a hit needs 0 <= t < best and 0 <= u <= 1, tested
-                 * on the numerators so that only a hit divides. */
-                double den = dx * s->ey - dy * s->ex;
-                double wx = s->ax - ox, wy = s->ay - oy;
-                double tn = wx * s->ey - wy * s->ex;
-                double un = wx * dy - wy * dx;
+            for (k = 0; k < n_sel; k++) {
+                const seen_t *e = &sel[k];
+                /* The ray o + t d, o = m - b d (b = RAY_BACK_MM), meets the
+                 * segment a + u e where t = (w x e) / (d x e) and
+                 * u = (w x d) / (d x e), w = a - o = (a - m) + b d, so
+                 * w x e = (a - m) x e + b (d x e) and w x d = (a - m) x d.
+                 * A hit needs 0 <= t < best and 0 <= u <= 1, tested on the
+                 * numerators so that only a hit divides. */
+                double den = dx * e->ey - dy * e->ex;
+                double tn = e->we + RAY_BACK_MM * den;
+                double un = e->wx * dy - e->wy * dx;
                 if (den > 0.0) {
                     if (tn < 0.0 || tn >= best * den || un < 0.0 || un > den) {
                         continue;
@@ -370,6 +423,9 @@ void sim_world_sense(const sim_world_t *w, double value[GNP_SENSORS])
             }
         }
         value[i] = v;
+    }
+    for (; i < GNP_SENSORS; i++) {
+        value[i] = 0.0;
     }
 }
 

@@ -1,0 +1,281 @@
+/* cmd_bench.c - `gnp bench`: robot steps per second of the paper's training
+ * workload (one agent, 8 noisy sensors, 1000-step episodes), single
+ * threaded, then the same episodes on all cores with a check that the
+ * results equal the sequential ones.  `make bench` also runs it under
+ * callgrind for instructions per robot step (bench_measured_episodes() is
+ * the function it counts). */
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "cli/cli.h"
+#include "io/io_genome.h"
+#include "sim/sim_batch.h"
+#include "sim/sim_episode.h"
+#include "sim/sim_rng.h"
+
+static void usage(FILE *out)
+{
+    fprintf(out,
+            "usage: gnp bench [options]\n"
+            "\n"
+            "Run E episodes of the training workload and print robot steps per second,\n"
+            "single threaded and then on T threads (results must equal the sequential\n"
+            "run, or the exit status is 1).  Genomes: random genomes of the paper's\n"
+            "shape (61 nodes: 40 judgment, 20 processing), as the GA's first\n"
+            "generation, or one genome file for every episode.\n"
+            "\n"
+            "  -a, --arena FILE     arena (default host_sim/arenas/training.arena)\n"
+            "  -g, --genome FILE    run this genome file instead of random genomes\n"
+            "  -e, --episodes N     episodes (default 200)\n"
+            "  -n, --steps N        steps per episode (default 1000)\n"
+            "  -t, --threads T      threads of the batch run (default 0 = all cores)\n"
+            "  -s, --sigma S        sensor noise sigma (default 50)\n"
+            "      --seed S         seed of the genomes and episodes (default 1)\n"
+            "      --single-only    skip the batch run (for callgrind)\n"
+            "  -h, --help           this text\n");
+}
+
+/* A random valid genome of the paper's shape: node 0 start, nodes 1..40
+ * judgment (5 per sensor), 41..60 processing (10 per wheel); every sub node
+ * draws its own parameters and connections; Q values 0. */
+static void random_genome(gnp_genome_t *g, sim_rng_t *rng)
+{
+    unsigned n = GNP_MAX_NODES < 61 ? GNP_MAX_NODES : 61;
+    unsigned i, ip, q, r;
+    memset(g, 0, sizeof *g);
+    g->format_version = GNP_GENOME_FORMAT_VERSION;
+    g->n_subnodes = GNP_SUBNODES;
+    g->n_connections = GNP_CONNECTIONS;
+    g->n_nodes = (uint16_t)n;
+    g->node[0].kind = GNP_NODE_START;
+    g->node[0].sub[0].branch[0].target[0] = (uint8_t)(1 + sim_rng_next(rng) % (n - 1));
+    for (i = 1; i < n; i++) {
+        int judgment = i <= (n - 1) * 2 / 3;
+        g->node[i].kind = judgment ? GNP_NODE_JUDGMENT : GNP_NODE_PROCESSING;
+        for (ip = 0; ip < GNP_SUBNODES; ip++) {
+            gnp_subnode_t *s = &g->node[i].sub[ip];
+            if (judgment) {
+                int beta = (int)(sim_rng_next(rng) % GNP_SENSOR_MAX);
+                s->function = (uint8_t)((i - 1) / 5 % GNP_SENSORS);
+                s->param[GNP_PARAM_BETA] = (int16_t)beta;
+                s->param[GNP_PARAM_ALPHA] =
+                    (int16_t)(beta + 1 + (int)(sim_rng_next(rng) % (uint64_t)(GNP_SENSOR_MAX - beta)));
+            } else {
+                s->function = (uint8_t)(i % GNP_WHEELS);
+                s->param[GNP_PARAM_SPEED] = (int16_t)((int)(sim_rng_next(rng) % 21) - 10);
+            }
+            for (q = 0; q < (judgment ? 2u : 1u); q++) {
+                for (r = 0; r < GNP_CONNECTIONS; r++) {
+                    s->branch[q].target[r] = (uint8_t)(1 + sim_rng_next(rng) % (n - 1));
+                }
+            }
+        }
+    }
+    g->checksum = gnp_genome_checksum(g);
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* The measured loop (callgrind counts this function and its callees). */
+__attribute__((noinline)) void bench_measured_episodes(sim_world_t *w, sim_job_t *jobs, size_t n);
+__attribute__((noinline)) void bench_measured_episodes(sim_world_t *w, sim_job_t *jobs, size_t n)
+{
+    size_t k;
+    for (k = 0; k < n; k++) {
+        jobs[k].status = sim_episode_run(w, &jobs[k].episode, NULL, NULL, &jobs[k].result,
+                                         &jobs[k].fault);
+    }
+}
+
+static int parse_count(const char *s, unsigned long max, unsigned long *out)
+{
+    char *end;
+    unsigned long v = strtoul(s, &end, 10);
+    if (*s == '\0' || *end != '\0' || *s == '-' || v > max) {
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+int cmd_bench(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        {"arena", required_argument, NULL, 'a'},    {"genome", required_argument, NULL, 'g'},
+        {"episodes", required_argument, NULL, 'e'}, {"steps", required_argument, NULL, 'n'},
+        {"threads", required_argument, NULL, 't'},  {"sigma", required_argument, NULL, 's'},
+        {"seed", required_argument, NULL, 'S'},     {"single-only", no_argument, NULL, '1'},
+        {"help", no_argument, NULL, 'h'},           {NULL, 0, NULL, 0},
+    };
+    const char *arena_path = "host_sim/arenas/training.arena", *genome_path = NULL;
+    unsigned long episodes = 200, steps = 1000, threads = 0, seed = 1;
+    double sigma = 50.0;
+    int single_only = 0, c, rc = CLI_OK;
+    char err[512];
+    static sim_arena_t arena;
+    gnp_genome_t *genomes = NULL;
+    sim_job_t *jobs = NULL, *batch = NULL;
+    sim_world_t *w = NULL;
+    sim_rng_t rng;
+    size_t k, n_genomes;
+    uint64_t total_steps = 0, box2d = 0, contact = 0;
+    double t0, t1, fit_sum = 0.0;
+
+    optind = 1;
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, "a:g:e:n:t:s:h", opts, NULL)) != -1) {
+        char *end = NULL;
+        switch (c) {
+        case 'a': arena_path = optarg; break;
+        case 'g': genome_path = optarg; break;
+        case 'e':
+            if (parse_count(optarg, 1000000, &episodes) != 0 || episodes == 0) {
+                fprintf(stderr, "gnp bench: --episodes: '%s' is not a count in 1..1000000\n", optarg);
+                return CLI_BAD_INPUT;
+            }
+            break;
+        case 'n':
+            if (parse_count(optarg, 10000000, &steps) != 0 || steps == 0) {
+                fprintf(stderr, "gnp bench: --steps: '%s' is not a count in 1..10000000\n", optarg);
+                return CLI_BAD_INPUT;
+            }
+            break;
+        case 't':
+            if (parse_count(optarg, 1024, &threads) != 0) {
+                fprintf(stderr, "gnp bench: --threads: '%s' is not a count in 0..1024\n", optarg);
+                return CLI_BAD_INPUT;
+            }
+            break;
+        case 's':
+            sigma = strtod(optarg, &end);
+            if (*optarg == '\0' || *end != '\0' || !(sigma >= 0.0 && sigma <= 1023.0)) {
+                fprintf(stderr, "gnp bench: --sigma: '%s' is not a number in 0..1023\n", optarg);
+                return CLI_BAD_INPUT;
+            }
+            break;
+        case 'S':
+            if (parse_count(optarg, 0xffffffffUL, &seed) != 0) {
+                fprintf(stderr, "gnp bench: --seed: '%s' is not a number in 0..4294967295\n", optarg);
+                return CLI_BAD_INPUT;
+            }
+            break;
+        case '1': single_only = 1; break;
+        case 'h': usage(stdout); return CLI_OK;
+        default:
+            fprintf(stderr, "gnp bench: unknown option or missing value: '%s'\n", argv[optind - 1]);
+            usage(stderr);
+            return CLI_BAD_INPUT;
+        }
+    }
+    if (optind < argc) {
+        fprintf(stderr, "gnp bench: unexpected argument '%s'\n", argv[optind]);
+        return CLI_BAD_INPUT;
+    }
+    if (sim_arena_load(&arena, arena_path, err, sizeof err) != 0) {
+        fprintf(stderr, "gnp bench: %s\n", err);
+        return CLI_BAD_INPUT;
+    }
+    n_genomes = genome_path != NULL ? 1 : episodes;
+    genomes = calloc(n_genomes, sizeof *genomes);
+    jobs = calloc(episodes, sizeof *jobs);
+    batch = calloc(episodes, sizeof *batch);
+    if (genomes == NULL || jobs == NULL || batch == NULL) {
+        fprintf(stderr, "gnp bench: out of memory\n");
+        rc = CLI_FAILED;
+        goto out;
+    }
+    if (genome_path != NULL) {
+        io_genome_meta_t meta;
+        io_genome_meta_init(&meta);
+        if (io_genome_load(genome_path, &genomes[0], &meta, err, sizeof err) != 0) {
+            fprintf(stderr, "gnp bench: %s\n", err);
+            io_genome_meta_free(&meta);
+            rc = CLI_BAD_INPUT;
+            goto out;
+        }
+        io_genome_meta_free(&meta);
+    } else {
+        sim_rng_seed(&rng, seed);
+        for (k = 0; k < n_genomes; k++) {
+            random_genome(&genomes[k], &rng);
+        }
+    }
+    for (k = 0; k < episodes; k++) {
+        sim_episode_t ep = sim_episode_default();
+        ep.genome = &genomes[genome_path != NULL ? 0 : k];
+        ep.steps = (uint32_t)steps;
+        ep.noise_sigma = sigma;
+        ep.seed = sim_seed_derive(seed, 1000u + k);
+        ep.start = sim_episode_pick_start(&arena, ep.seed)->pose;
+        jobs[k].episode = ep;
+        batch[k].episode = ep;
+    }
+    w = sim_world_create(&arena);
+    if (w == NULL) {
+        fprintf(stderr, "gnp bench: out of memory\n");
+        rc = CLI_FAILED;
+        goto out;
+    }
+
+    printf("bench: arena %s (%s), %s, %lu episodes x %lu steps, sigma %g, learning eps 0.01 alpha 0.10\n",
+           arena.name, arena_path, genome_path != NULL ? genome_path : "random paper-shaped genomes",
+           episodes, steps, sigma);
+    t0 = now_s();
+    bench_measured_episodes(w, jobs, episodes);
+    t1 = now_s();
+    for (k = 0; k < episodes; k++) {
+        if (jobs[k].status != SIM_EPISODE_OK) {
+            fprintf(stderr, "gnp bench: episode %zu failed (status %d)\n", k, (int)jobs[k].status);
+            rc = CLI_FAILED;
+            goto out;
+        }
+        total_steps += jobs[k].result.steps;
+        box2d += jobs[k].result.box2d_steps;
+        contact += jobs[k].result.contact_steps;
+        fit_sum += jobs[k].result.fitness;
+    }
+    printf("single thread: %llu robot steps in %.3f s = %.0f robot-steps/s\n",
+           (unsigned long long)total_steps, t1 - t0, (double)total_steps / (t1 - t0));
+    printf("  steps through Box2D %.1f %%, steps where a wall changed the motion %.1f %%, mean fitness %.4f\n",
+           100.0 * (double)box2d / (double)total_steps, 100.0 * (double)contact / (double)total_steps,
+           fit_sum / (double)episodes);
+    if (!single_only) {
+        sim_pool_t *pool = sim_pool_create(&arena, (unsigned)threads);
+        int same = 1;
+        if (pool == NULL) {
+            fprintf(stderr, "gnp bench: cannot start the thread pool\n");
+            rc = CLI_FAILED;
+            goto out;
+        }
+        t0 = now_s();
+        sim_pool_run(pool, batch, episodes);
+        t1 = now_s();
+        for (k = 0; k < episodes; k++) {
+            same &= batch[k].status == SIM_EPISODE_OK &&
+                    batch[k].result.reward_sum_q12 == jobs[k].result.reward_sum_q12 &&
+                    memcmp(&batch[k].result.end, &jobs[k].result.end, sizeof batch[k].result.end) == 0;
+        }
+        printf("batch: %lu episodes on %u threads in %.3f s = %.0f robot-steps/s; "
+               "results identical to the sequential run: %s\n",
+               episodes, sim_pool_threads(pool), t1 - t0, (double)total_steps / (t1 - t0),
+               same ? "yes" : "NO");
+        sim_pool_destroy(pool);
+        if (!same) {
+            rc = CLI_FAILED;
+        }
+    }
+out:
+    sim_world_destroy(w);
+    free(genomes);
+    free(jobs);
+    free(batch);
+    return rc;
+}

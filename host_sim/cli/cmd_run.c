@@ -1,0 +1,298 @@
+/* cmd_run.c - `gnp run`: one genome, one arena, one episode; writes the
+ * per-step trajectory CSV (docs/simulator.md) that analysis/
+ * plot_trajectory.py draws over the arena's walls. */
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli/cli.h"
+#include "io/io_genome.h"
+#include "sim/sim_episode.h"
+#include "sim/sim_world.h"
+
+#define PI 3.14159265358979323846
+
+static void usage(FILE *out)
+{
+    fprintf(out,
+            "usage: gnp run -g GENOME.json -o TRAJECTORY.csv [options]\n"
+            "\n"
+            "Run the genome's agent (learning on-line) in an arena for N steps and write\n"
+            "one CSV row per step: pose, the 8 sensor values and reward it was fed, the\n"
+            "wheel speeds it chose and the reward it earned.  Prints the fitness (mean\n"
+            "reward, the paper's eq. 8) on stdout.\n"
+            "\n"
+            "  -g, --genome FILE   genome file (docs/genome-format.md)\n"
+            "  -o, --output FILE   trajectory CSV to write\n"
+            "  -a, --arena FILE    arena (default host_sim/arenas/training.arena)\n"
+            "      --start NAME    named start pose of the arena (default: its first)\n"
+            "      --pose X,Y,DEG  start pose in mm and degrees instead\n"
+            "  -n, --steps N       robot steps of 100 ms (default 1000)\n"
+            "  -s, --sigma S       sensor noise sigma (default 50, the paper's)\n"
+            "      --seed S        episode seed: noise and the agent's PRNG (default 1)\n"
+            "      --case A|B      learning of the paper's case A (eps 0.01, alpha 0.10,\n"
+            "                      the default) or B (eps 0.15, alpha 0.70); gamma 0.9\n"
+            "      --epsilon E, --alpha A, --gamma G   override one rate (0..1)\n"
+            "      --no-learning   run the genome's Q values without updating them\n"
+            "  -h, --help          this text\n"
+            "\n"
+            "Exit status: 0 done, 1 the output could not be written, 2 bad input.\n");
+}
+
+static int bad(const char *flag, const char *value, const char *want)
+{
+    fprintf(stderr, "gnp run: %s: '%s' is not %s\n", flag, value, want);
+    return CLI_BAD_INPUT;
+}
+
+static int parse_real(const char *text, double lo, double hi, double *out)
+{
+    char *end;
+    double v;
+    errno = 0;
+    v = strtod(text, &end);
+    if (errno != 0 || end == text || *end != '\0' || !(v >= lo && v <= hi)) {
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+static int parse_u64(const char *text, uint64_t max, uint64_t *out)
+{
+    char *end;
+    unsigned long long v;
+    errno = 0;
+    v = strtoull(text, &end, 0);
+    if (errno != 0 || end == text || *end != '\0' || text[0] == '-' || v > max) {
+        return -1;
+    }
+    *out = (uint64_t)v;
+    return 0;
+}
+
+static gnp_p15_t p15(double v)
+{
+    return (gnp_p15_t)floor(v * GNP_P15_ONE + 0.5);
+}
+
+static int write_csv(const char *path, const char *genome_path, const char *arena_path,
+                     const char *start_name, const sim_episode_t *ep, const sim_trace_row_t *trace,
+                     const sim_episode_result_t *res)
+{
+    char tmp[4096];
+    FILE *f;
+    uint32_t t;
+    int k, ok;
+    if (snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp) {
+        fprintf(stderr, "gnp run: %s: path too long\n", path);
+        return -1;
+    }
+    f = fopen(tmp, "w");
+    if (f == NULL) {
+        fprintf(stderr, "gnp run: %s: cannot write: %s\n", tmp, strerror(errno));
+        return -1;
+    }
+    fprintf(f, "# gnp run trajectory (docs/simulator.md): one row per 100 ms robot step\n");
+    fprintf(f, "# genome: %s\n# arena: %s\n# start: %s %.6f %.6f %.6f\n", genome_path, arena_path,
+            start_name, ep->start.x, ep->start.y, ep->start.heading * 180.0 / PI);
+    fprintf(f, "# steps: %u\n# sigma: %g\n# seed: %llu\n", ep->steps, ep->noise_sigma,
+            (unsigned long long)ep->seed);
+    fprintf(f, "# learning: epsilon %.6f alpha %.6f gamma %.6f %s\n",
+            (double)ep->learn.epsilon / GNP_P15_ONE, (double)ep->learn.alpha / GNP_P15_ONE,
+            (double)ep->learn.gamma / GNP_P15_ONE, ep->learn.learning ? "on" : "off");
+    fprintf(f, "# fitness: %.9f\n", res->fitness);
+    fprintf(f, "step,x_mm,y_mm,heading_rad,s0,s1,s2,s3,s4,s5,s6,s7,reward_in_q12,vL,vR,contact,"
+               "reward_q12,reward\n");
+    for (t = 0; t < ep->steps; t++) {
+        const sim_trace_row_t *r = &trace[t];
+        fprintf(f, "%u,%.6f,%.6f,%.9f", r->step, r->x, r->y, r->heading);
+        for (k = 0; k < GNP_SENSORS; k++) {
+            fprintf(f, ",%u", r->sensors[k]);
+        }
+        fprintf(f, ",%d,%d,%d,%u,%d,%.9f\n", r->reward_in_q12, r->left, r->right, r->contact,
+                r->reward_q12, r->reward);
+    }
+    ok = !ferror(f);
+    ok &= fclose(f) == 0;
+    if (!ok || rename(tmp, path) != 0) {
+        fprintf(stderr, "gnp run: %s: write failed: %s\n", path, strerror(errno));
+        remove(tmp);
+        return -1;
+    }
+    return 0;
+}
+
+int cmd_run(int argc, char **argv)
+{
+    enum { OPT_START = 256, OPT_POSE, OPT_SEED, OPT_CASE, OPT_EPS, OPT_ALPHA, OPT_GAMMA, OPT_NOLEARN };
+    static const struct option opts[] = {
+        {"genome", required_argument, NULL, 'g'}, {"output", required_argument, NULL, 'o'},
+        {"arena", required_argument, NULL, 'a'},  {"start", required_argument, NULL, OPT_START},
+        {"pose", required_argument, NULL, OPT_POSE}, {"steps", required_argument, NULL, 'n'},
+        {"sigma", required_argument, NULL, 's'},  {"seed", required_argument, NULL, OPT_SEED},
+        {"case", required_argument, NULL, OPT_CASE}, {"epsilon", required_argument, NULL, OPT_EPS},
+        {"alpha", required_argument, NULL, OPT_ALPHA}, {"gamma", required_argument, NULL, OPT_GAMMA},
+        {"no-learning", no_argument, NULL, OPT_NOLEARN}, {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0},
+    };
+    const char *genome_path = NULL, *out_path = NULL, *arena_path = "host_sim/arenas/training.arena";
+    const char *start_name = NULL, *pose_text = NULL;
+    double eps = -1, alpha = -1, gamma = -1, sigma = 50.0, v;
+    uint64_t steps = 1000, seed = 1;
+    char case_name = 'A';
+    int learning = 1, c, rc;
+    static sim_arena_t arena;
+    static gnp_genome_t genome;
+    io_genome_meta_t meta;
+    sim_episode_t ep;
+    sim_episode_result_t res;
+    sim_trace_row_t *trace;
+    sim_world_t *world;
+    gnp_fault_t fault;
+    char err[1024], start_label[64];
+    sim_episode_status_t st;
+
+    optind = 1;
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, "g:o:a:n:s:h", opts, NULL)) != -1) {
+        switch (c) {
+        case 'g': genome_path = optarg; break;
+        case 'o': out_path = optarg; break;
+        case 'a': arena_path = optarg; break;
+        case OPT_START: start_name = optarg; break;
+        case OPT_POSE: pose_text = optarg; break;
+        case 'n':
+            if (parse_u64(optarg, 10000000, &steps) != 0 || steps == 0) {
+                return bad("--steps", optarg, "a count in 1..10000000");
+            }
+            break;
+        case 's':
+            if (parse_real(optarg, 0, 1023, &sigma) != 0) {
+                return bad("--sigma", optarg, "a number in 0..1023");
+            }
+            break;
+        case OPT_SEED:
+            if (parse_u64(optarg, UINT64_MAX, &seed) != 0) {
+                return bad("--seed", optarg, "an unsigned 64-bit integer");
+            }
+            break;
+        case OPT_CASE:
+            if (strcmp(optarg, "A") != 0 && strcmp(optarg, "B") != 0) {
+                return bad("--case", optarg, "A or B");
+            }
+            case_name = optarg[0];
+            break;
+        case OPT_EPS:
+        case OPT_ALPHA:
+        case OPT_GAMMA:
+            if (parse_real(optarg, 0, 1, &v) != 0) {
+                return bad(c == OPT_EPS ? "--epsilon" : c == OPT_ALPHA ? "--alpha" : "--gamma", optarg,
+                           "a number in 0..1");
+            }
+            *(c == OPT_EPS ? &eps : c == OPT_ALPHA ? &alpha : &gamma) = v;
+            break;
+        case OPT_NOLEARN: learning = 0; break;
+        case 'h': usage(stdout); return CLI_OK;
+        default:
+            fprintf(stderr, "gnp run: unknown option or missing value: '%s'\n", argv[optind - 1]);
+            usage(stderr);
+            return CLI_BAD_INPUT;
+        }
+    }
+    if (optind < argc) {
+        fprintf(stderr, "gnp run: unexpected argument '%s'\n", argv[optind]);
+        return CLI_BAD_INPUT;
+    }
+    if (genome_path == NULL || out_path == NULL) {
+        fprintf(stderr, "gnp run: --genome and --output are required (gnp run --help)\n");
+        return CLI_BAD_INPUT;
+    }
+    if (start_name != NULL && pose_text != NULL) {
+        fprintf(stderr, "gnp run: --start and --pose exclude each other\n");
+        return CLI_BAD_INPUT;
+    }
+    if (sim_arena_load(&arena, arena_path, err, sizeof err) != 0) {
+        fprintf(stderr, "gnp run: %s\n", err);
+        return CLI_BAD_INPUT;
+    }
+    ep = sim_episode_default();
+    if (pose_text != NULL) {
+        double deg;
+        char tail;
+        if (sscanf(pose_text, "%lf,%lf,%lf%c", &ep.start.x, &ep.start.y, &deg, &tail) != 3 ||
+            !isfinite(ep.start.x) || !isfinite(ep.start.y) || !isfinite(deg)) {
+            return bad("--pose", pose_text, "X,Y,DEG (mm, mm, degrees)");
+        }
+        ep.start.heading = sim_wrap_angle(deg * PI / 180.0);
+        snprintf(start_label, sizeof start_label, "pose");
+    } else {
+        const sim_start_t *s = start_name != NULL ? sim_arena_find_start(&arena, start_name) : &arena.start[0];
+        if (s == NULL) {
+            fprintf(stderr, "gnp run: --start: arena %s has no start pose '%s'\n", arena_path, start_name);
+            return CLI_BAD_INPUT;
+        }
+        ep.start = s->pose;
+        snprintf(start_label, sizeof start_label, "%s", s->name);
+    }
+    io_genome_meta_init(&meta);
+    if (io_genome_load(genome_path, &genome, &meta, err, sizeof err) != 0) {
+        fprintf(stderr, "gnp run: %s\n", err);
+        io_genome_meta_free(&meta);
+        return CLI_BAD_INPUT;
+    }
+    io_genome_meta_free(&meta);
+    if (case_name == 'B') {
+        ep.learn.epsilon = GNP_P15_RATIO(15, 100);
+        ep.learn.alpha = GNP_P15_RATIO(70, 100);
+    }
+    if (eps >= 0) {
+        ep.learn.epsilon = p15(eps);
+    }
+    if (alpha >= 0) {
+        ep.learn.alpha = p15(alpha);
+    }
+    if (gamma >= 0) {
+        ep.learn.gamma = p15(gamma);
+    }
+    ep.learn.learning = learning != 0;
+    ep.genome = &genome;
+    ep.steps = (uint32_t)steps;
+    ep.noise_sigma = sigma;
+    ep.seed = seed;
+
+    world = sim_world_create(&arena);
+    trace = calloc((size_t)steps, sizeof *trace);
+    if (world == NULL || trace == NULL) {
+        fprintf(stderr, "gnp run: out of memory\n");
+        sim_world_destroy(world);
+        free(trace);
+        return CLI_FAILED;
+    }
+    st = sim_episode_run(world, &ep, NULL, trace, &res, &fault);
+    sim_world_destroy(world);
+    if (st == SIM_EPISODE_BAD_START) {
+        fprintf(stderr, "gnp run: start pose (%g, %g) puts the robot over a wall or outside arena %s\n",
+                ep.start.x, ep.start.y, arena_path);
+        free(trace);
+        return CLI_BAD_INPUT;
+    }
+    if (st != SIM_EPISODE_OK) {
+        io_genome_fault_text(&genome, &fault, err, sizeof err);
+        fprintf(stderr, "gnp run: %s: %s\n", genome_path, err);
+        free(trace);
+        return CLI_BAD_INPUT;
+    }
+    rc = write_csv(out_path, genome_path, arena_path, start_label, &ep, trace, &res) == 0 ? CLI_OK : CLI_FAILED;
+    if (rc == CLI_OK) {
+        printf("fitness %.6f over %u steps (arena %s, start %s, seed %llu); %u steps against a wall; "
+               "wrote %s\n",
+               res.fitness, res.steps, arena.name, start_label, (unsigned long long)seed,
+               res.contact_steps, out_path);
+    }
+    free(trace);
+    return rc;
+}
