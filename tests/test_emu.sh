@@ -13,6 +13,7 @@
 #
 # Needs (make emu-test builds them): $B/gnp, the replay images
 # $B/fw/{microbit,mps2}/t-emu-rand{1,2}/replay.elf, $B/fw/robot/t-emu-rand1,
+# $B/fw/robotemu/t-emu-rand1 (the robot firmware on an emulated board),
 # the genome files $B/emu/genomes/emu-rand{1,2}.json.
 set -u
 B=${B:-build}
@@ -91,6 +92,32 @@ for spec in "sim-learn south_east on" "sim-nolearn east_north off"; do
     compare "$1" emu-rand1
 done
 
+# The robot firmware itself (robot_main.c on the emulated board of
+# port_semihost.c) computes the reward on board from s(t) and its previous
+# speeds: on a simulated episode its wheel speeds must be the host replay's,
+# which fed the simulator's rewards; on a synthetic trace, whose rewards are
+# random, they must not (else the rewards would not matter).
+robot_wheels() { # TRACE NAME: run the robot image, print its exit status
+    (cd "$dir" && timeout "$QEMU_TIMEOUT" "$QEMU" -M microbit -nographic -monitor none -serial none \
+        -semihosting-config "enable=on,target=native,arg=robot,arg=$1,arg=$2" \
+        -kernel "$ROOT/$B/fw/robotemu/t-emu-rand1/robot.elf" >"$dir/qemu.out" 2>&1)
+    echo $?
+}
+rc=$(robot_wheels sim-learn.trace sim-learn.robot)
+if [ "$rc" != 0 ]; then
+    fail "robot firmware on the episode: exit status $rc: $(cat "$dir/qemu.out")"
+elif ! tail -c +25 "$dir/sim-learn.host" | head -c 2000 | cmp -s - "$dir/sim-learn.robot"; then
+    fail "robot firmware on the episode: wheel speeds differ from the host replay's"
+else
+    ok
+fi
+rc=$(robot_wheels a-learn.trace a-learn.robot)
+if [ "$rc" != 0 ] || tail -c +25 "$dir/a-learn.host" | head -c 6000 | cmp -s - "$dir/a-learn.robot"; then
+    fail "robot firmware on a synthetic trace: exit $rc, or the same wheels despite other rewards"
+else
+    ok
+fi
+
 # Learning must have moved the Q tables (else the comparison proves less).
 size_learn=$(wc -c <"$dir/a-learn.host")
 if [ "$size_learn" -ne $((24 + 3000 * 2 + 61 * 20 + 8)) ]; then
@@ -165,6 +192,18 @@ for t in microbit mps2; do
     check_rejected $t nodes 4 4
     check_rejected $t checksum 8 13
 done
+
+# The robot firmware: exit 4 (gnp_port_fault) before its first tick, no wheel output.
+flip "$ROOT/$B/fw/robotemu/t-emu-rand1/robot.elf" gnp_exported_genome 292 "$dir/corrupt-robot.elf" ||
+    fail "cannot patch the robot image"
+rc=$( (cd "$dir" && timeout "$QEMU_TIMEOUT" "$QEMU" -M microbit -nographic -monitor none -serial none \
+    -semihosting-config "enable=on,target=native,arg=robot,arg=sim-learn.trace,arg=corrupt.robot" \
+    -kernel "$dir/corrupt-robot.elf" >"$dir/qemu.out" 2>&1); echo $?)
+if [ "$rc" != 4 ] || [ -s "$dir/corrupt.robot" ] || ! grep -q "checksum mismatch" "$dir/qemu.out"; then
+    fail "robot firmware with a corrupted genome: exit $rc, $(wc -c <"$dir/corrupt.robot") wheel bytes: $(cat "$dir/qemu.out")"
+else
+    ok
+fi
 
 # -- bad input -------------------------------------------------------------------
 # A trace for another genome: host exit 2, emulator exit 3.

@@ -1,8 +1,9 @@
 /*
  * gnp_port.h - everything the robot's control loop needs from a board, and
  * nothing more.  A board port is one file implementing these functions
- * (port_kl02.c is the Khepera-style robot target); robot_main.c, the core
- * and the genome are the same on every board.
+ * (port_kl02.c is the Khepera-style robot target; port_semihost.c runs the
+ * same robot firmware in QEMU on a recorded episode); robot_main.c, the
+ * core and the genome are the same on every board.
  *
  *   init -> loop { wait_tick; read_sensors; reward; step; set_wheels }
  *
@@ -29,6 +30,10 @@ void gnp_port_init(void);
 /* Block until the next control tick, GNP_PORT_TICK_MS after the previous
  * one (a late step does not shift the later ticks). */
 void gnp_port_wait_tick(void);
+
+/* The agent's PRNG seed for this run (a constant, or hardware noise for a
+ * different stream at every power-up). */
+uint32_t gnp_port_seed(void);
 
 /* Sample the 8 IR proximity sensors, s0..s7 in the Khepera's order. */
 void gnp_port_read_sensors(uint16_t sensors[GNP_SENSORS]);

@@ -90,7 +90,17 @@ static const uint8_t sensor_channel[GNP_SENSORS] = {0, 1, 2, 3, 4, 5, 6, 7};
 #define PIN_MUX_TPM 2u
 #define PIN_LED 10u /* PTB10, GPIO, active high: fault blink code */
 
+/* The agent's seed: fixed, so a robot's run can be replayed. */
+#ifndef GNP_ROBOT_SEED
+#define GNP_ROBOT_SEED 1u
+#endif
+
 /* ------------------------------------------------------------------------ */
+
+uint32_t gnp_port_seed(void)
+{
+    return GNP_ROBOT_SEED;
+}
 
 void gnp_port_init(void)
 {

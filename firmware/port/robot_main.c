@@ -10,7 +10,8 @@
  *          -> wheel speeds of step t
  *
  * Learning runs on board with the implementation-phase settings of the
- * paper (eps 0.01, alpha 0.10, gamma 0.9), overridable with -D.
+ * paper (eps 0.01, alpha 0.10, gamma 0.9), overridable with -D; the seed
+ * comes from the port.
  */
 #include <stddef.h>
 #include <stdint.h>
@@ -20,9 +21,6 @@
 #include "gnp_genome_select.h"
 #include "gnp_port.h"
 
-#ifndef GNP_ROBOT_SEED
-#define GNP_ROBOT_SEED 1u
-#endif
 #ifndef GNP_ROBOT_EPSILON
 #define GNP_ROBOT_EPSILON GNP_P15_RATIO(1, 100)
 #endif
@@ -48,7 +46,7 @@ int main(void)
     learn.gamma = GNP_ROBOT_GAMMA;
     learn.learning = true;
     learn.fixed_stages = 0;
-    if (gnp_control_boot(&ctl, &GNP_GENOME, &learn, GNP_ROBOT_SEED) != GNP_OK) {
+    if (gnp_control_boot(&ctl, &GNP_GENOME, &learn, gnp_port_seed()) != GNP_OK) {
         gnp_port_fault(&ctl.fault);
     }
     for (;;) {
