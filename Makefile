@@ -397,6 +397,7 @@ gnp: $(GNP)
 #   robot     NXP KL02 (Cortex-M0+, 32 KB flash, 4 KB RAM): control loop + port_kl02.c
 #   microbit  QEMU -M microbit (Cortex-M0): trace replay over semihosting
 #   mps2      QEMU -M mps2-an385 (Cortex-M3): the same replay
+#   robotemu  the robot firmware on QEMU microbit, its board port fed by a trace
 # Objects shared by all images of a target go to $(B)/fw/<target>/; the main
 # object, which compiles a genome in, to $(B)/fw/<target>/<tag>/, where tag
 # is g-<GENOME> for genomes/<GENOME>.h and t-<name> for the tests' genomes.
@@ -417,17 +418,21 @@ $(PORT_USERS:%=$(B)/host/%.o): HOST_CFLAGS += -I$(PORT)
 $(PORT_USERS:%=$(B)/test/%.o) $(B)/test/tests/test_trace.o $(B)/test/tests/test_trace_genome.o: \
     TEST_CFLAGS += -I$(PORT)
 
-FW_TARGETS       := robot microbit mps2
+FW_TARGETS       := robot microbit mps2 robotemu
 FW_CPU_robot     := cortex-m0plus
 FW_CPU_microbit  := cortex-m0
 FW_CPU_mps2      := cortex-m3
+FW_CPU_robotemu  := cortex-m0
 FW_LD_robot      := $(PORT)/robot_kl02.ld
 FW_LD_microbit   := $(PORT)/emu_microbit.ld
 FW_LD_mps2       := $(PORT)/emu_mps2.ld
+FW_LD_robotemu   := $(PORT)/emu_microbit.ld
 FW_BASE_SRCS     := $(FW_SRCS) $(PORT)/gnp_control.c $(PORT)/gnp_startup.c $(PORT)/gnp_mem.c
 FW_SRCS_robot    := $(FW_BASE_SRCS) $(PORT)/port_kl02.c
 FW_SRCS_microbit := $(FW_BASE_SRCS) $(PORT)/gnp_trace.c $(PORT)/gnp_replay.c $(PORT)/gnp_semihost.c
 FW_SRCS_mps2     := $(FW_SRCS_microbit)
+# The robot firmware itself on an emulated board (port_semihost.c).
+FW_SRCS_robotemu := $(FW_BASE_SRCS) $(PORT)/port_semihost.c $(PORT)/gnp_trace.c $(PORT)/gnp_semihost.c
 FW_MAIN_robot    := robot_main
 FW_MAIN_replay   := emu_main
 FW_MAIN_bench    := emu_main
@@ -507,6 +512,7 @@ $(eval $(call FW_IMAGE_RULE,mps2,g-$(GENOME),$(GENOME_H),replay))
 $(foreach g,emu-rand1 emu-rand2,$(foreach t,microbit mps2,\
     $(eval $(call FW_IMAGE_RULE,$(t),t-$(g),$(EMU_DIR)/genomes/$(g).h,replay))))
 $(eval $(call FW_IMAGE_RULE,robot,t-emu-rand1,$(EMU_DIR)/genomes/emu-rand1.h,robot))
+$(eval $(call FW_IMAGE_RULE,robotemu,t-emu-rand1,$(EMU_DIR)/genomes/emu-rand1.h,robot))
 $(foreach g,emu-rand1 emu-worst,$(foreach t,microbit mps2,\
     $(eval $(call FW_IMAGE_RULE,$(t),t-$(g),$(EMU_DIR)/genomes/$(g).h,bench))))
 
@@ -530,7 +536,8 @@ firmware: deps
 # What emu-test needs built; tests/test_emu.sh does the comparisons.
 EMU_TEST_PREREQS := $(GNP) $(PORT)/fw_report.py \
     $(foreach g,emu-rand1 emu-rand2,$(foreach t,microbit mps2,$(B)/fw/$(t)/t-$(g)/replay.elf)) \
-    $(B)/fw/robot/t-emu-rand1/robot.elf $(EMU_DIR)/genomes/emu-rand1.json $(EMU_DIR)/genomes/emu-rand2.json
+    $(B)/fw/robot/t-emu-rand1/robot.elf $(B)/fw/robotemu/t-emu-rand1/robot.elf \
+    $(EMU_DIR)/genomes/emu-rand1.json $(EMU_DIR)/genomes/emu-rand2.json
 TEST_PREREQS += $(EMU_TEST_PREREQS)
 TEST_BINS += $(B)/test/tests/test_trace
 # unit-test's own list was expanded above this section: name what it needs.
