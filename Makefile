@@ -261,15 +261,36 @@ bench: $(GNP)
 	@command -v valgrind >/dev/null || { echo "bench: valgrind is not installed (make deps)" >&2; exit 1; }
 	@mkdir -p $(B)/bench
 	@set -e; for g in random $(wildcard $(WALL_FOLLOWER)); do \
-	  if [ $$g = random ]; then opt=; else opt="--genome $$g"; fi; \
+	  if [ $$g = random ]; then opt=; what="random genomes"; else opt="--genome $$g"; what=$$g; fi; \
 	  valgrind --tool=callgrind --callgrind-out-file=$(B)/bench/callgrind.out \
 	    --toggle-collect=bench_measured_episodes $(GNP) bench --episodes $(BENCH_CG_EPISODES) \
 	    --single-only $$opt > $(B)/bench/callgrind.txt 2> $(B)/bench/callgrind.log; \
 	  steps=$$(sed -n 's/^single thread: \([0-9]*\) robot steps.*/\1/p' $(B)/bench/callgrind.txt); \
 	  ir=$$(sed -n 's/^summary: \([0-9]*\)$$/\1/p' $(B)/bench/callgrind.out); \
-	  sed -n "s/^  steps through/  ($$g genomes) steps through/p" $(B)/bench/callgrind.txt; \
-	  echo "callgrind ($$g genomes): $$ir instructions / $$steps robot steps = $$((ir / steps)) instructions per robot step"; \
+	  sed -n "s|^  steps through|  ($$what) steps through|p" $(B)/bench/callgrind.txt; \
+	  echo "callgrind ($$what): $$ir instructions / $$steps robot steps = $$((ir / steps)) instructions per robot step"; \
 	done
+
+# `make sim-plots`: the figures of docs/simulator.md, remade from the
+# simulator: the hand-written wall follower (a genome file, not C) in both
+# arenas, and the IR sensor's value against distance.
+SIM_PLOTS := $(B)/sim-plots
+.PHONY: sim-plots
+sim-plots: $(GNP)
+	@mkdir -p $(SIM_PLOTS)
+	$(Q)for s in south_east east_north north_west box_north; do \
+	  $(GNP) run -g $(WALL_FOLLOWER) -a host_sim/arenas/training.arena --start $$s -n 1000 \
+	    -o $(SIM_PLOTS)/wf-training-$$s.csv || exit 1; done
+	$(Q)$(PYTHON) analysis/plot_trajectory.py $(SIM_PLOTS)/wf-training-*.csv \
+	    -o $(SIM_PLOTS)/wall-follower-training.png
+	$(Q)for s in p01 p07 p09; do \
+	  $(GNP) run -g $(WALL_FOLLOWER) -a host_sim/arenas/implementation.arena --start $$s -n 3000 \
+	    -o $(SIM_PLOTS)/wf-implementation-$$s.csv || exit 1; done
+	$(Q)$(PYTHON) analysis/plot_trajectory.py $(SIM_PLOTS)/wf-implementation-*.csv \
+	    -o $(SIM_PLOTS)/wall-follower-implementation.png
+	$(Q)$(GNP) bench --ir-sweep $(SIM_PLOTS)/ir-sweep.csv
+	$(Q)$(PYTHON) analysis/sensor_response.py $(SIM_PLOTS)/ir-sweep.csv -o $(SIM_PLOTS)/ir-response.png
+	@echo "sim-plots: $(SIM_PLOTS)/wall-follower-training.png wall-follower-implementation.png ir-response.png"
 
 # ---- host_sim: genome files and export (host_sim/io) --------------------------
 #

@@ -14,7 +14,7 @@
 #include "sim/sim_batch.h"
 #include "sim/sim_episode.h"
 
-#define GOLDEN_HASH 0x5afaf9f5ba26fc91ull
+#define GOLDEN_HASH 0x5483415b74c7624aull
 #define JOBS 12
 #define STEPS 1000
 

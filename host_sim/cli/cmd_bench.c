@@ -5,6 +5,7 @@
  * callgrind for instructions per robot step (bench_measured_episodes() is
  * the function it counts). */
 #include <getopt.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -35,6 +36,9 @@ static void usage(FILE *out)
             "  -s, --sigma S        sensor noise sigma (default 50)\n"
             "      --seed S         seed of the genomes and episodes (default 1)\n"
             "      --single-only    skip the batch run (for callgrind)\n"
+            "      --ir-sweep CSV   instead: write the noise-free front sensor (s2) value\n"
+            "                       against its distance to a wall, at incidence 0, 30\n"
+            "                       and 60 degrees (for analysis/sensor_response.py)\n"
             "  -h, --help           this text\n");
 }
 
@@ -95,6 +99,55 @@ __attribute__((noinline)) void bench_measured_episodes(sim_world_t *w, sim_job_t
     }
 }
 
+/* The IR model measured in the simulator: s2 facing a long wall, the robot
+ * turned by 0, 30 and 60 degrees, the sensor's mount 0.5 .. 130 mm from the
+ * wall (perpendicular distance). */
+static int ir_sweep(const char *path)
+{
+    static const char room[] = "gnp-arena 1\nboundary 0 0 4000 0 4000 2000 0 2000\nstart c 2000 1000 90\n";
+    static sim_arena_t arena;
+    const double pi = 3.14159265358979323846;
+    const sim_mount_t *m = &sim_khepera_sensors[2];
+    char err[256];
+    sim_world_t *w;
+    FILE *f;
+    int a, k;
+    if (sim_arena_parse(&arena, room, sizeof room - 1, "ir-sweep room", err, sizeof err) != 0 ||
+        (w = sim_world_create(&arena)) == NULL) {
+        fprintf(stderr, "gnp bench: %s\n", err);
+        return CLI_FAILED;
+    }
+    f = fopen(path, "w");
+    if (f == NULL) {
+        fprintf(stderr, "gnp bench: %s: cannot write\n", path);
+        sim_world_destroy(w);
+        return CLI_FAILED;
+    }
+    fprintf(f, "# gnp bench --ir-sweep: noise-free s2 value, robot turned by angle_deg from facing the wall\n");
+    fprintf(f, "angle_deg,distance_mm,value\n");
+    for (a = 0; a <= 60; a += 30) {
+        for (k = 1; k <= 260; k++) {
+            double d = 0.5 * k, v[GNP_SENSORS];
+            sim_pose_t p;
+            p.heading = pi / 2 + a * pi / 180;
+            p.x = 2000;
+            /* The wall is y = 2000: put s2's mount d below it. */
+            p.y = 2000 - d - (sin(p.heading) * m->x + cos(p.heading) * m->y);
+            if (sim_world_reset(w, p) != 0) {
+                continue; /* the body would overlap the wall */
+            }
+            sim_world_sense(w, v);
+            fprintf(f, "%d,%.1f,%.6f\n", a, d, v[2]);
+        }
+    }
+    sim_world_destroy(w);
+    if (fclose(f) != 0) {
+        fprintf(stderr, "gnp bench: %s: write failed\n", path);
+        return CLI_FAILED;
+    }
+    return CLI_OK;
+}
+
 static int parse_count(const char *s, unsigned long max, unsigned long *out)
 {
     char *end;
@@ -113,7 +166,8 @@ int cmd_bench(int argc, char **argv)
         {"episodes", required_argument, NULL, 'e'}, {"steps", required_argument, NULL, 'n'},
         {"threads", required_argument, NULL, 't'},  {"sigma", required_argument, NULL, 's'},
         {"seed", required_argument, NULL, 'S'},     {"single-only", no_argument, NULL, '1'},
-        {"help", no_argument, NULL, 'h'},           {NULL, 0, NULL, 0},
+        {"ir-sweep", required_argument, NULL, 'I'}, {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0},
     };
     const char *arena_path = "host_sim/arenas/training.arena", *genome_path = NULL;
     unsigned long episodes = 200, steps = 1000, threads = 0, seed = 1;
@@ -168,6 +222,7 @@ int cmd_bench(int argc, char **argv)
             }
             break;
         case '1': single_only = 1; break;
+        case 'I': return ir_sweep(optarg);
         case 'h': usage(stdout); return CLI_OK;
         default:
             fprintf(stderr, "gnp bench: unknown option or missing value: '%s'\n", argv[optind - 1]);

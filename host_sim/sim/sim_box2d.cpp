@@ -134,9 +134,10 @@ extern "C" int sim_b2_reset(sim_b2_t *b2)
 }
 
 extern "C" void sim_b2_move(sim_b2_t *b2, double x, double y, double dx, double dy, double dt,
-                            double *x_out, double *y_out)
+                            int continuous, double *x_out, double *y_out)
 {
     b2Body *disc = b2->disc;
+    b2->world->SetContinuousPhysics(continuous != 0);
     disc->SetTransform(b2Vec2(float(x / kMmPerUnit), float(y / kMmPerUnit)), 0.0f);
     disc->SetLinearVelocity(b2Vec2(float(dx / kMmPerUnit / dt), float(dy / kMmPerUnit / dt)));
     disc->SetAngularVelocity(0.0f);

@@ -47,9 +47,12 @@ void sim_b2_destroy(sim_b2_t *b2);
 int sim_b2_reset(sim_b2_t *b2);
 
 /* Put the disc at (x, y) mm, ask for a displacement (dx, dy) mm over one
- * Box2D step of dt seconds, and return where it ended (mm). */
-void sim_b2_move(sim_b2_t *b2, double x, double y, double dx, double dy, double dt, double *x_out,
-                 double *y_out);
+ * Box2D step of dt seconds, and return where it ended (mm).  continuous:
+ * run Box2D's time of impact, which a step needs when it may reach a wall
+ * the disc does not already touch (walls it touches are held off by the
+ * contact solver; the TOI is a third of the cost of a step). */
+void sim_b2_move(sim_b2_t *b2, double x, double y, double dx, double dy, double dt, int continuous,
+                 double *x_out, double *y_out);
 
 #ifdef __cplusplus
 }

@@ -280,15 +280,19 @@ sim_pose_t sim_world_pose(const sim_world_t *w)
     return w->pose;
 }
 
-/* True when moving the disc from p to q may touch a wall: the chord comes
- * within the clearance of a wall and closer to it than the start, or the
- * start overlaps a wall beyond Box2D's slop (Box2D would push it out).
- * Moving away from or along a wall the disc already rests on needs no
- * contact solve: Box2D's velocity constraint only stops approach. */
-static bool may_touch(const sim_world_t *w, double px, double py, double qx, double qy, double len)
+/* Whether moving the disc from p to q needs Box2D: 0 no, 1 yes, 2 yes with
+ * its time of impact.  Yes when the chord comes within the clearance of a
+ * wall and closer to it than the start, or the start overlaps a wall beyond
+ * Box2D's slop (Box2D would push it out).  Moving away from or along a wall
+ * the disc already rests on needs no contact solve: Box2D's velocity
+ * constraint only stops approach.  The time of impact is needed when a wall
+ * the chord approaches is not touched at the start: no contact holds it off
+ * within the step, so without it the disc would end inside that wall. */
+static int needs_box2d(const sim_world_t *w, double px, double py, double qx, double qy, double len)
 {
     const double touch = BOX2D_RADIUS_MM + SIM_WORLD_CLEARANCE_MM;
     uint32_t n, k;
+    int need = 0;
     const uint16_t *near = near_segments(w, px, py, &n);
     for (k = 0; k < n; k++) {
         const seg_t *s = &w->seg[near[k]];
@@ -298,14 +302,17 @@ static bool may_touch(const sim_world_t *w, double px, double py, double qx, dou
             continue;
         }
         if (d0 < BOX2D_RADIUS_MM - BOX2D_SLOP_MM - BOX2D_PUSH_IGNORED_MM) {
-            return true;
+            need = need > 1 ? need : 1;
         }
         dmin = swept_distance(s, px, py, qx, qy);
         if (dmin < touch && dmin < d0 - APPROACH_IGNORED_MM) {
-            return true;
+            if (d0 > BOX2D_RADIUS_MM) {
+                return 2;
+            }
+            need = 1;
         }
     }
-    return false;
+    return need;
 }
 
 bool sim_world_step(sim_world_t *w, int left, int right)
@@ -319,11 +326,13 @@ bool sim_world_step(sim_world_t *w, int left, int right)
     double tx = x + m->chord * dc;
     double ty = y + m->chord * ds;
     bool contact = false;
+    int need;
     w->stats.steps++;
-    if (w->force_box2d || may_touch(w, x, y, tx, ty, fabs(m->chord))) {
+    need = needs_box2d(w, x, y, tx, ty, fabs(m->chord));
+    if (need > 0 || w->force_box2d) {
         double bx, by;
         w->stats.box2d_steps++;
-        sim_b2_move(w->b2, x, y, tx - x, ty - y, SIM_STEP_S, &bx, &by);
+        sim_b2_move(w->b2, x, y, tx - x, ty - y, SIM_STEP_S, need == 2, &bx, &by);
         if (fabs(bx - tx) > SIM_WORLD_FREE_TOL_MM || fabs(by - ty) > SIM_WORLD_FREE_TOL_MM) {
             tx = bx;
             ty = by;
