@@ -27,6 +27,7 @@ typedef struct {
 
 /* Subcommands (each defined in cmd_<name>.c). */
 int cmd_version(int argc, char **argv);
+int cmd_eval(int argc, char **argv);
 int cmd_train(int argc, char **argv);
 int cmd_export(int argc, char **argv);
 int cmd_validate(int argc, char **argv);

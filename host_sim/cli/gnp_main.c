@@ -18,6 +18,7 @@ int cmd_version(int argc, char **argv)
 /* Each subcommand adds its line here. */
 static const cli_command_t commands[] = {
     {"version", cmd_version, "print the build's genome format and capacities"},
+    {"eval", cmd_eval, "implementation phase: trained genomes learn on-line in an unseen arena"},
     {"train", cmd_train, "evolve GNP-TSRL genomes: run directory with log, checkpoints, best genome"},
     {"export", cmd_export, "genome file -> C header for the firmware (genomes/<name>.h)"},
     {"validate", cmd_validate, "load and check genome files, print a summary of each"},
