@@ -245,7 +245,10 @@ TEST_BINS += $(B)/sim-O0/tests/test_sim_determinism $(B)/sim-O2/tests/test_sim_d
 # Arena files the tests load, and the bad ones the parser must reject.
 $(B)/test/tests/test_sim_%.o: TEST_CFLAGS += $(SIM_TEST_DEFS)
 # unit-test's own prerequisite list is expanded before this section.
-unit-test: $(SIM_TEST_BINS) $(B)/sim-O0/tests/test_sim_determinism $(B)/sim-O2/tests/test_sim_determinism
+unit-test: $(SIM_TEST_BINS) $(B)/sim-O0/tests/test_sim_determinism $(B)/sim-O2/tests/test_sim_determinism \
+    $(GNP)
+# gnp run / gnp bench from the command line, and the two analysis scripts.
+TEST_SCRIPTS += tests/test_sim_cli.sh
 
 # `make bench`: robot steps per second of the training workload (random
 # paper-shaped genomes, 8 noisy sensors, 1000-step episodes), one thread and

@@ -1,0 +1,74 @@
+#!/bin/sh
+# gnp run and gnp bench as a user meets them: a run writes the trajectory CSV
+# whose rows and fitness agree with what it printed, and the trajectory plot
+# draws it; bad input (flags, arena, genome, start pose) exits 2 with a
+# message naming the file or flag and writes nothing; the batch run on two
+# threads equals the sequential one; the IR sweep starts on the table.
+set -u
+B=${B:-build}
+GNP=$PWD/$B/gnp
+PYTHON=${PYTHON:-/usr/bin/python3}
+dir=$(mktemp -d "${TMPDIR:-/tmp}/gnp_sim_cli.XXXXXX")
+trap 'rm -rf "$dir"' EXIT
+fail() { echo "test_sim_cli: $*" >&2; exit 1; }
+WF=genomes/wall_follower.json
+
+# ---- a good run ---------------------------------------------------------------
+out=$("$GNP" run -g $WF -a host_sim/arenas/implementation.arena --start p01 -n 500 --seed 9 \
+    -o "$dir/run.csv") || fail "gnp run failed"
+rows=$(grep -vc '^#' "$dir/run.csv")
+[ "$rows" -eq 501 ] || fail "run.csv has $rows lines, expected a header and 500 rows"
+grep -q '^step,x_mm,y_mm,heading_rad,s0,s1,s2,s3,s4,s5,s6,s7,reward_in_q12,vL,vR,contact,reward_q12,reward$' \
+    "$dir/run.csv" || fail "run.csv: unexpected header"
+printed=$(echo "$out" | sed -n 's/^fitness \([-0-9.]*\) over 500 steps.*/\1/p')
+[ -n "$printed" ] || fail "gnp run printed no fitness: $out"
+# The fitness is the mean of the reward column, and the file says so too.
+mean=$(grep -v '^#' "$dir/run.csv" | awk -F, 'NR > 1 { s += $17 } END { printf "%.6f", s / 4096 / (NR - 1) }')
+[ "$mean" = "$printed" ] || fail "mean reward $mean, printed fitness $printed"
+grep -q "^# fitness: $printed" "$dir/run.csv" || fail "the CSV's fitness line differs from $printed"
+# A wall follower near the wall earns: the run is real.
+awk "BEGIN { exit !($printed > 0.3) }" || fail "the wall follower scored only $printed"
+# Same seed, same file; another seed, another run.
+"$GNP" run -g $WF -a host_sim/arenas/implementation.arena --start p01 -n 500 --seed 9 \
+    -o "$dir/again.csv" >/dev/null || fail "second run failed"
+cmp -s "$dir/run.csv" "$dir/again.csv" || fail "the same run twice gave different files"
+"$GNP" run -g $WF -a host_sim/arenas/implementation.arena --start p01 -n 500 --seed 10 \
+    -o "$dir/other.csv" >/dev/null || fail "run with seed 10 failed"
+cmp -s "$dir/run.csv" "$dir/other.csv" && fail "seeds 9 and 10 gave the same run"
+"$PYTHON" analysis/plot_trajectory.py "$dir/run.csv" "$dir/other.csv" -o "$dir/run.png" ||
+    fail "plot_trajectory.py failed"
+[ -s "$dir/run.png" ] && head -c 8 "$dir/run.png" | grep -q PNG || fail "no PNG written"
+
+# ---- bad input: exit 2, a message naming the culprit, nothing written --------
+expect_bad() { # expect_bad "message part" args...
+    want=$1
+    shift
+    "$GNP" run "$@" >"$dir/bad.out" 2>"$dir/bad.err"
+    rc=$?
+    [ $rc -eq 2 ] || fail "gnp run $*: exit $rc, expected 2"
+    grep -q -- "$want" "$dir/bad.err" || fail "gnp run $*: message '$(cat "$dir/bad.err")' lacks '$want'"
+    [ -e "$dir/bad.csv" ] && fail "gnp run $*: wrote bad.csv"
+    return 0
+}
+expect_bad "--genome and --output are required"
+expect_bad "cannot open" -g $WF -a "$dir/none.arena" -o "$dir/bad.csv"
+expect_bad "tests/data/arenas/crossing.arena:4:" -g $WF -a tests/data/arenas/crossing.arena -o "$dir/bad.csv"
+expect_bad "$dir/none.json" -g "$dir/none.json" -o "$dir/bad.csv"
+expect_bad "has no start pose 'nowhere'" -g $WF --start nowhere -o "$dir/bad.csv"
+expect_bad "over a wall or outside" -g $WF --pose 10,300,0 -o "$dir/bad.csv"
+expect_bad "--pose" -g $WF --pose 10,300 -o "$dir/bad.csv"
+expect_bad "--steps" -g $WF -n 0 -o "$dir/bad.csv"
+expect_bad "--sigma" -g $WF -s -1 -o "$dir/bad.csv"
+expect_bad "--case" -g $WF --case C -o "$dir/bad.csv"
+expect_bad "--alpha" -g $WF --alpha 1.5 -o "$dir/bad.csv"
+expect_bad "unknown option" -g $WF --speed 3 -o "$dir/bad.csv"
+"$GNP" bench --episodes 0 >/dev/null 2>&1
+[ $? -eq 2 ] || fail "gnp bench --episodes 0 did not exit 2"
+
+# ---- gnp bench: the batch equals the sequential run -------------------------
+"$GNP" bench --episodes 8 --steps 300 --threads 2 >"$dir/bench.out" || fail "gnp bench failed"
+grep -q 'results identical to the sequential run: yes' "$dir/bench.out" || fail "$(cat "$dir/bench.out")"
+"$GNP" bench --ir-sweep "$dir/ir.csv" || fail "gnp bench --ir-sweep failed"
+grep -q '^0,20.0,450.000000$' "$dir/ir.csv" || fail "ir sweep: s2 at 20 mm does not read 450"
+"$PYTHON" analysis/sensor_response.py "$dir/ir.csv" -o "$dir/ir.png" || fail "sensor_response.py failed"
+echo "test_sim_cli: ok"
