@@ -53,6 +53,8 @@ SMALL_DEFS  := -DGNP_MAX_NODES=6 -DGNP_SUBNODES=3 -DGNP_CONNECTIONS=1
 
 # $$(VAR) in prerequisites: lists that later sections extend.
 .SECONDEXPANSION:
+# Keep intermediate objects (test .o files) so a second make test rebuilds nothing.
+.SECONDARY:
 .PHONY: all help deps test unit-test firmware-lib check-nomalloc sizes clean
 all: firmware-lib gnp
 
@@ -602,7 +604,7 @@ firmware-bench: deps $(GNP) $(BENCH_IMAGES) $(FW_SRCS:%.c=$(B)/rv32/%.o) $(B)/rv
 
 # ---- experiments: implementation phase and reproduce (issue 5) ---------------------
 
-HOST_SRCS += host_sim/cli/cmd_eval.c
+HOST_SRCS += host_sim/cli/cmd_eval.c host_sim/cli/cli_method.c
 
 # make reproduce RESULTS=<name>: the paper's experiment into results/<name>
 # (host_sim/reproduce.sh says what each stage does).  Resumable: run it
@@ -610,7 +612,7 @@ HOST_SRCS += host_sim/cli/cmd_eval.c
 # REPS, IMPL_STEPS, CASES, SEED, THREADS.
 RESULTS ?= paper
 REPRO_VARS = RESULTS=results/$(RESULTS) GNP=$(GNP) PYTHON=$(PYTHON) \
-             $(foreach v,CASES RUNS GENERATIONS POPULATION REPS IMPL_STEPS SEED THREADS,\
+             $(foreach v,CASES RUNS GENERATIONS POPULATION REPS IMPL_STEPS TRAIN_TRACE_STEPS SEED THREADS,\
                $(if $($(v)),$(v)="$($(v))"))
 .PHONY: reproduce reproduce-quick analysis
 reproduce: deps $(GNP)

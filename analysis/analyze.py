@@ -57,6 +57,23 @@ def fmt(x, d=4):
     return gnp_stats.fmt(x, d)
 
 
+def draw_trace(ax, pt, arena_path, trace):
+    """One trajectory over its arena's walls (the simulator's readers)."""
+    _name, walls, _starts = pt.read_arena(arena_path)
+    meta, xs, ys, _rewards = pt.read_trajectory(trace)
+    for kind, pts in walls:
+        ax.plot([p[0] for p in pts], [p[1] for p in pts], color="black",
+                linewidth=2.0 if kind == "boundary" else 1.6)
+    ax.plot(xs, ys, color="tab:blue", linewidth=0.8)
+    ax.plot(xs[0], ys[0], "o", color="tab:green", markersize=5)
+    ax.plot(xs[-1], ys[-1], "s", color="tab:red", markersize=4)
+    ax.set_aspect("equal")
+    ax.set_xticks([])
+    ax.set_yticks([])
+    if meta.get("fitness"):
+        ax.set_xlabel(f"average reward {float(meta['fitness']):.3f} over {len(xs)} steps", fontsize=8)
+
+
 def draw_fig7(results, cases, out):
     """Trajectories of each case's best individual over the arena walls."""
     try:
@@ -78,7 +95,7 @@ def draw_fig7(results, cases, out):
             trace = os.path.join(results, "traces", f"{c}_{phase}.csv")
             ax = axes[row][col]
             if os.path.exists(trace):
-                plot_trajectory.draw(ax, ARENAS[phase], trace)
+                draw_trace(ax, plot_trajectory, ARENAS[phase], trace)
             ax.set_title(f"TSRL({c}) in the {phase} arena" if c in ("A", "B") else f"{c} in the {phase} arena",
                          fontsize=10)
     fig.tight_layout()
@@ -134,8 +151,8 @@ def analyze(results):
         if not os.path.exists(path):
             return {}
         with open(path) as f:
-            text = f.read().split()
-        return dict(kv.split("=", 1) for kv in text if "=" in kv)
+            lines = f.read().splitlines()
+        return dict(kv.split("=", 1) for kv in lines if "=" in kv)
 
     summary = {"settings": read_kv("settings.txt"), "timing": read_kv("timing.txt"),
                "table3": table, "comparisons": comparisons, "training_final_best": finals,
@@ -174,7 +191,9 @@ def write_report(results, s, table3_md, fig7, drawings):
     verdict = []
     if main is not None and "A" in runs and "B" in runs:
         direction = runs["B"]["mean"] > runs["A"]["mean"]
-        verdict.append(f"- Implementation phase, B > A: **{'holds' if direction else 'does not hold'}** "
+        significant = main["p_one"] < 0.05
+        verdict.append(f"- Implementation phase, B > A: **{'holds' if direction else 'does not hold'}**"
+                       f"{(', significant at 5 %' if significant else ', not significant at 5 %') if direction else ''} "
                        f"(B {fmt(runs['B']['mean'])} vs A {fmt(runs['A']['mean'])}, difference "
                        f"{fmt(main['diff'])}, 95 % CI [{fmt(main['ci_low'])}, {fmt(main['ci_high'])}], "
                        f"one-tailed Welch p = {fmt(main['p_one'])}, n = {runs['B']['n']} and {runs['A']['n']}).")
@@ -185,7 +204,8 @@ def write_report(results, s, table3_md, fig7, drawings):
     finals = s["training_final_best"]
     if t is not None:
         a, b = float(np.mean(finals["A"])), float(np.mean(finals["B"]))
-        verdict.append(f"- Training phase, A >= B (Figure 8): **{'holds' if a >= b else 'does not hold'}** "
+        verdict.append(f"- Training phase, A >= B (Figure 8): **{'holds' if a >= b else 'does not hold'}**"
+                       f"{(', A > B significant at 5 %' if t['p_one'] < 0.05 else ', A > B not significant at 5 %') if a > b else ''} "
                        f"(final best fitness, mean over runs: A {fmt(a)}, B {fmt(b)}; Welch A > B "
                        f"one-tailed p = {fmt(t['p_one'])}).")
     abl = [c for c in s["comparisons"] if (c["high"], c["low"]) in (("B", "RL"), ("RL", "GNP"), ("B", "GNP"))]
@@ -201,8 +221,9 @@ def write_report(results, s, table3_md, fig7, drawings):
     if fig7:
         lines += ["## Figure 7: trajectories", "", "![Figure 7](fig7.png)", "",
                   "The best individual of each case (highest implementation reward), driven in the "
-                  "training arena for 1000 steps and in the implementation arena for the "
-                  "implementation phase's steps, learning on-line.", ""]
+                  f"training arena for {settings.get('TRAIN_TRACE_STEPS', '1000')} steps and in the "
+                  f"implementation arena for {settings.get('IMPL_STEPS', '3000')} steps, learning on-line "
+                  "with the implementation phase's settings.", ""]
     if drawings:
         lines += ["## The best individuals' networks", ""]
         for c, path in drawings.items():

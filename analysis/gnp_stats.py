@@ -88,7 +88,8 @@ def table3(rows, high="B", low="A"):
     """The table as a list of dicts (one per case and unit) and the comparisons."""
     cases = by_case(rows)
     table = []
-    for case in sorted(cases):
+    order = ["A", "B", "RL", "GNP"]
+    for case in [c for c in order if c in cases] + sorted(c for c in cases if c not in order):
         runs = cases[case]
         run_means = [float(np.mean(v)) for v in runs.values()]
         sims = [x for v in runs.values() for x in v]

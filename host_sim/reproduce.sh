@@ -23,6 +23,7 @@
 #   POPULATION   individuals (default: the preset's, 300)
 #   REPS         implementation repetitions per start position (default 30)
 #   IMPL_STEPS   implementation steps (default 3000)
+#   TRAIN_TRACE_STEPS  steps of the Figure 7 run in the training arena (1000)
 #   SEED         base seed; training run k of every case uses SEED + k
 #                (default 1), the implementation phase SEED too
 #   THREADS      worker threads (default 0 = all cores)
@@ -36,6 +37,7 @@ GENERATIONS=${GENERATIONS:-}
 POPULATION=${POPULATION:-}
 REPS=${REPS:-30}
 IMPL_STEPS=${IMPL_STEPS:-3000}
+TRAIN_TRACE_STEPS=${TRAIN_TRACE_STEPS:-1000}
 SEED=${SEED:-1}
 THREADS=${THREADS:-0}
 GNP=${GNP:-build/gnp}
@@ -51,6 +53,7 @@ posint() { case $2 in '' | *[!0-9]*) die "$1 must be a positive integer, got '$2
 posint RUNS "$RUNS"
 posint REPS "$REPS"
 posint IMPL_STEPS "$IMPL_STEPS"
+posint TRAIN_TRACE_STEPS "$TRAIN_TRACE_STEPS"
 [ -z "$GENERATIONS" ] || posint GENERATIONS "$GENERATIONS"
 [ -z "$POPULATION" ] || posint POPULATION "$POPULATION"
 [ -x "$GNP" ] || die "$GNP not built (make gnp)"
@@ -75,9 +78,11 @@ for c in $CASES; do case_preset "$c" >/dev/null; done
 mkdir -p "$RESULTS/train" "$RESULTS/eval" "$RESULTS/traces"
 # The scale of this reproduction, for the report (rewritten each time: a
 # resumed reproduction must use the same settings, checked below).
-settings="CASES=$CASES RUNS=$RUNS GENERATIONS=${GENERATIONS:-preset} POPULATION=${POPULATION:-preset} REPS=$REPS IMPL_STEPS=$IMPL_STEPS SEED=$SEED"
+settings=$(printf '%s\n' "CASES=$CASES" "RUNS=$RUNS" "GENERATIONS=${GENERATIONS:-preset}" \
+    "POPULATION=${POPULATION:-preset}" "REPS=$REPS" "IMPL_STEPS=$IMPL_STEPS" \
+    "TRAIN_TRACE_STEPS=$TRAIN_TRACE_STEPS" "SEED=$SEED")
 if [ -f "$RESULTS/settings.txt" ] && [ "$(cat "$RESULTS/settings.txt")" != "$settings" ]; then
-    die "$RESULTS was made with other settings ($(cat "$RESULTS/settings.txt")); use another RESULTS"
+    die "$RESULTS was made with other settings ($(tr '\n' ' ' <"$RESULTS/settings.txt")); use another RESULTS"
 fi
 echo "$settings" >"$RESULTS/settings.txt"
 start_time=$(date +%s)
@@ -135,14 +140,14 @@ for c in $CASES; do
     cp "$genome" "$RESULTS/traces/${c}_best.json"
     for phase in training implementation; do
         arena=$TRAIN_ARENA
-        steps=1000
+        steps=$TRAIN_TRACE_STEPS
         if [ "$phase" = implementation ]; then
             arena=$IMPL_ARENA
             steps=$IMPL_STEPS
         fi
         out="$RESULTS/traces/${c}_$phase.csv"
         [ -f "$out" ] || "$GNP" run --genome "$genome" --arena "$arena" --steps "$steps" \
-            --seed "$SEED" --method "$(case_method "$c")" --out "$out" >/dev/null
+            --seed "$SEED" --method "$(case_method "$c")" --output "$out" >/dev/null
     done
 done
 

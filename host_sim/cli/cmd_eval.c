@@ -130,23 +130,6 @@ static const char *genome_method(const io_genome_meta_t *meta)
     return cJSON_IsString(method) ? method->valuestring : "";
 }
 
-static int method_stages(const char *method, uint8_t *fixed, bool *learning)
-{
-    if (strcmp(method, "tsrl") == 0) {
-        *fixed = 0;
-        *learning = true;
-    } else if (strcmp(method, "rl") == 0) {
-        *fixed = GNP_FIX_CONNECTION;
-        *learning = true;
-    } else if (strcmp(method, "gnp") == 0) {
-        *fixed = GNP_FIX_SUBNODE | GNP_FIX_CONNECTION;
-        *learning = false;
-    } else {
-        return -1;
-    }
-    return 0;
-}
-
 static uint64_t run_seed(uint64_t base, unsigned genome, unsigned start, unsigned rep)
 {
     return sim_seed_derive(sim_seed_derive(sim_seed_derive(base, genome), start), rep);
@@ -224,8 +207,8 @@ static int parse_args(int argc, char **argv, eval_opts_t *o, int *first_genome)
             break;
         }
         case OPT_METHOD:
-            if (method_stages(optarg, &fixed, &learning) != 0) {
-                fprintf(stderr, "gnp eval: --method: expected tsrl, rl or gnp, got '%s'\n", optarg);
+            if (cli_method_parse(optarg, &fixed, &learning) != 0) {
+                fprintf(stderr, "gnp eval: --method: expected " CLI_METHODS ", got '%s'\n", optarg);
                 return CLI_BAD_INPUT;
             }
             o->method = optarg;
@@ -270,7 +253,7 @@ static int load_genomes(const eval_opts_t *o, char **paths, unsigned n, eval_gen
         if (*method == '\0') {
             method = "tsrl";
         }
-        if (method_stages(method, &fixed, &learning) != 0) {
+        if (cli_method_parse(method, &fixed, &learning) != 0) {
             fprintf(stderr, "gnp eval: %s: config.learning.method: unknown method '%s'\n", paths[k],
                     method);
             return -1;

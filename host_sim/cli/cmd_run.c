@@ -37,6 +37,8 @@ static void usage(FILE *out)
             "                      the default) or B (eps 0.15, alpha 0.70); gamma 0.9\n"
             "      --epsilon E, --alpha A, --gamma G   override one rate (0..1)\n"
             "      --no-learning   run the genome's Q values without updating them\n"
+            "      --method M      tsrl (default), rl (single-stage: connection 0 always)\n"
+            "                      or gnp (plain GNP: sub node 0, connection 0, no learning)\n"
             "  -h, --help          this text\n"
             "\n"
             "Exit status: 0 done, 1 the output could not be written, 2 bad input.\n");
@@ -101,9 +103,10 @@ static int write_csv(const char *path, const char *genome_path, const char *aren
             start_name, ep->start.x, ep->start.y, ep->start.heading * 180.0 / PI);
     fprintf(f, "# steps: %u\n# sigma: %g\n# seed: %llu\n", ep->steps, ep->noise_sigma,
             (unsigned long long)ep->seed);
-    fprintf(f, "# learning: epsilon %.6f alpha %.6f gamma %.6f %s\n",
+    fprintf(f, "# learning: epsilon %.6f alpha %.6f gamma %.6f %s, fixed stages %u\n",
             (double)ep->learn.epsilon / GNP_P15_ONE, (double)ep->learn.alpha / GNP_P15_ONE,
-            (double)ep->learn.gamma / GNP_P15_ONE, ep->learn.learning ? "on" : "off");
+            (double)ep->learn.gamma / GNP_P15_ONE, ep->learn.learning ? "on" : "off",
+            (unsigned)ep->learn.fixed_stages);
     fprintf(f, "# fitness: %.9f\n", res->fitness);
     fprintf(f, "step,x_mm,y_mm,heading_rad,s0,s1,s2,s3,s4,s5,s6,s7,reward_in_q12,vL,vR,contact,"
                "reward_q12,reward\n");
@@ -128,7 +131,7 @@ static int write_csv(const char *path, const char *genome_path, const char *aren
 
 int cmd_run(int argc, char **argv)
 {
-    enum { OPT_START = 256, OPT_POSE, OPT_SEED, OPT_CASE, OPT_EPS, OPT_ALPHA, OPT_GAMMA, OPT_NOLEARN };
+    enum { OPT_START = 256, OPT_POSE, OPT_SEED, OPT_CASE, OPT_EPS, OPT_ALPHA, OPT_GAMMA, OPT_NOLEARN, OPT_METHOD };
     static const struct option opts[] = {
         {"genome", required_argument, NULL, 'g'}, {"output", required_argument, NULL, 'o'},
         {"arena", required_argument, NULL, 'a'},  {"start", required_argument, NULL, OPT_START},
@@ -136,7 +139,8 @@ int cmd_run(int argc, char **argv)
         {"sigma", required_argument, NULL, 's'},  {"seed", required_argument, NULL, OPT_SEED},
         {"case", required_argument, NULL, OPT_CASE}, {"epsilon", required_argument, NULL, OPT_EPS},
         {"alpha", required_argument, NULL, OPT_ALPHA}, {"gamma", required_argument, NULL, OPT_GAMMA},
-        {"no-learning", no_argument, NULL, OPT_NOLEARN}, {"help", no_argument, NULL, 'h'},
+        {"no-learning", no_argument, NULL, OPT_NOLEARN}, {"method", required_argument, NULL, OPT_METHOD},
+        {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0},
     };
     const char *genome_path = NULL, *out_path = NULL, *arena_path = "host_sim/arenas/training.arena";
@@ -145,6 +149,8 @@ int cmd_run(int argc, char **argv)
     uint64_t steps = 1000, seed = 1;
     char case_name = 'A';
     int learning = 1, c, rc;
+    uint8_t fixed_stages = 0;
+    bool method_learns = true;
     static sim_arena_t arena;
     static gnp_genome_t genome;
     io_genome_meta_t meta;
@@ -196,6 +202,11 @@ int cmd_run(int argc, char **argv)
             *(c == OPT_EPS ? &eps : c == OPT_ALPHA ? &alpha : &gamma) = v;
             break;
         case OPT_NOLEARN: learning = 0; break;
+        case OPT_METHOD:
+            if (cli_method_parse(optarg, &fixed_stages, &method_learns) != 0) {
+                return bad("--method", optarg, CLI_METHODS);
+            }
+            break;
         case 'h': usage(stdout); return CLI_OK;
         default:
             fprintf(stderr, "gnp run: unknown option or missing value: '%s'\n", argv[optind - 1]);
@@ -258,7 +269,8 @@ int cmd_run(int argc, char **argv)
     if (gamma >= 0) {
         ep.learn.gamma = p15(gamma);
     }
-    ep.learn.learning = learning != 0;
+    ep.learn.learning = learning != 0 && method_learns;
+    ep.learn.fixed_stages = fixed_stages;
     ep.genome = &genome;
     ep.steps = (uint32_t)steps;
     ep.noise_sigma = sigma;
