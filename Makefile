@@ -164,7 +164,7 @@ unit-test: $$(TEST_BINS) $$(TEST_PREREQS)
 
 test: deps
 	@$(MAKE) --no-print-directory unit-test check-nomalloc sizes
-	@B=$(B) tests/run.sh $(TEST_BINS) $(TEST_SCRIPTS)
+	@B=$(B) PYTHON=$(PYTHON) tests/run.sh $(TEST_BINS) $(TEST_SCRIPTS)
 
 # ---- host_sim: shared rules -----------------------------------------------------
 #
@@ -605,6 +605,8 @@ firmware-bench: deps $(GNP) $(BENCH_IMAGES) $(FW_SRCS:%.c=$(B)/rv32/%.o) $(B)/rv
 # ---- experiments: implementation phase and reproduce (issue 5) ---------------------
 
 HOST_SRCS += host_sim/cli/cmd_eval.c host_sim/cli/cli_method.c
+# The analysis on a small fixed results directory (tests/data/results_small).
+TEST_SCRIPTS += tests/test_analysis.sh
 
 # make reproduce RESULTS=<name>: the paper's experiment into results/<name>
 # (host_sim/reproduce.sh says what each stage does).  Resumable: run it
@@ -621,7 +623,7 @@ reproduce: deps $(GNP)
 # Every stage at a small scale: about 10 minutes on 2 cores.
 reproduce-quick: deps $(GNP)
 	$(MAKE) --no-print-directory reproduce RESULTS=$(if $(filter paper,$(RESULTS)),quick,$(RESULTS)) \
-	  RUNS=$(or $(RUNS),5) GENERATIONS=$(or $(GENERATIONS),40) POPULATION=$(or $(POPULATION),100) \
+	  RUNS=$(or $(RUNS),10) GENERATIONS=$(or $(GENERATIONS),50) POPULATION=$(or $(POPULATION),150) \
 	  REPS=$(or $(REPS),10)
 
 # Remake the tables, figures and report of results/<name> from its files.
