@@ -613,8 +613,9 @@ TEST_SCRIPTS += tests/test_analysis.sh
 # again after an interruption.  Scale knobs: RUNS, GENERATIONS, POPULATION,
 # REPS, IMPL_STEPS, CASES, SEED, THREADS.
 RESULTS ?= paper
-REPRO_VARS = RESULTS=results/$(RESULTS) GNP=$(GNP) PYTHON=$(PYTHON) \
-             $(foreach v,CASES RUNS GENERATIONS POPULATION REPS IMPL_STEPS TRAIN_TRACE_STEPS SEED THREADS,\
+# The paper does not state its generations; 200 (docs/experiments.md).
+REPRO_VARS = RESULTS=results/$(RESULTS) GNP=$(GNP) PYTHON=$(PYTHON) GENERATIONS=$(or $(GENERATIONS),200) \
+             $(foreach v,CASES RUNS POPULATION REPS IMPL_STEPS TRAIN_TRACE_STEPS SEED THREADS,\
                $(if $($(v)),$(v)="$($(v))"))
 .PHONY: reproduce reproduce-quick analysis
 reproduce: deps $(GNP)
