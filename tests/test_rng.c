@@ -82,6 +82,48 @@ static void test_below_is_uniform(void **state)
     assert_int_equal(gnp_rng_below(&r, 1u), 0u);
 }
 
+static void test_below_small_range_uses_the_top_16_bits(void **state)
+{
+    /* For n <= 2^16 the result is (top 16 bits * n) >> 16 unless that lands
+     * in the surplus; with n = 3 the surplus is low halves below 2^16 mod 3
+     * = 1, i.e. exactly a low half of 0. */
+    gnp_rng_t r, ref;
+    int k;
+    (void)state;
+    gnp_rng_seed(&r, 77u);
+    ref = r;
+    for (k = 0; k < 10000; k++) {
+        uint32_t x = gnp_rng_next(&ref), m = (x >> 16) * 3u;
+        if ((m & 0xFFFFu) == 0u) {
+            m = (gnp_rng_next(&ref) >> 16) * 3u; /* rare: redraw */
+        }
+        assert_int_equal(gnp_rng_below(&r, 3u), m >> 16);
+    }
+    /* n = 2^16 is the largest small range: every value reachable. */
+    assert_true(gnp_rng_below(&r, 0x10000u) < 0x10000u);
+}
+
+static void test_below_small_range_rejects_the_surplus(void **state)
+{
+    /* n = 40000: 2^16 mod n = 25536, so a low half below that is redrawn.
+     * Find a state whose first draw lands there and whose second does not. */
+    gnp_rng_t r, probe;
+    uint32_t n = 40000u, s;
+    (void)state;
+    for (s = 1; s < 100000u; s++) {
+        uint32_t m1, m2;
+        probe.state = s;
+        m1 = (gnp_rng_next(&probe) >> 16) * n;
+        m2 = (gnp_rng_next(&probe) >> 16) * n;
+        if ((m1 & 0xFFFFu) < 25536u && (m2 & 0xFFFFu) >= 25536u) {
+            r.state = s;
+            assert_int_equal(gnp_rng_below(&r, n), m2 >> 16);
+            return;
+        }
+    }
+    fail_msg("no probe state found");
+}
+
 static void test_below_rejects_the_surplus(void **state)
 {
     /* With n = 3 * 2^30, a draw x maps to (x * n) >> 32; the low words below
@@ -114,6 +156,8 @@ int main(void)
         cmocka_unit_test(test_seed_scrambles),
         cmocka_unit_test(test_u15_range_and_mean),
         cmocka_unit_test(test_below_is_uniform),
+        cmocka_unit_test(test_below_small_range_uses_the_top_16_bits),
+        cmocka_unit_test(test_below_small_range_rejects_the_surplus),
         cmocka_unit_test(test_below_rejects_the_surplus),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -16,17 +16,33 @@ void gnp_rng_seed(gnp_rng_t *rng, uint32_t seed)
 
 uint32_t gnp_rng_below(gnp_rng_t *rng, uint32_t n)
 {
-    uint64_t m = (uint64_t)gnp_rng_next(rng) * n;
-    uint32_t low = (uint32_t)m;
-    if (low < n) {
-        /* 2^32 mod n: products whose low word is below it are the surplus. */
-        uint32_t threshold = (0u - n) % n;
-        unsigned redraws = 0;
-        while (low < threshold && redraws < GNP_RNG_MAX_REDRAWS) {
-            m = (uint64_t)gnp_rng_next(rng) * n;
-            low = (uint32_t)m;
-            redraws++;
+    if (n <= 0x10000u) {
+        /* Lemire on the top 16 bits: the product fits in 32 bits, so small
+         * ranges (the agent's m and w) need no 64-bit multiply, which is a
+         * libgcc call on a Cortex-M0. */
+        uint32_t m = (gnp_rng_next(rng) >> 16) * n;
+        if ((m & 0xFFFFu) < n) {
+            /* 2^16 mod n: low halves below it are the surplus. */
+            uint32_t threshold = (0x10000u - n) % n;
+            unsigned redraws = 0;
+            while ((m & 0xFFFFu) < threshold && redraws < GNP_RNG_MAX_REDRAWS) {
+                m = (gnp_rng_next(rng) >> 16) * n;
+                redraws++;
+            }
         }
+        return m >> 16;
     }
-    return (uint32_t)(m >> 32);
+    {
+        uint64_t m = (uint64_t)gnp_rng_next(rng) * n;
+        if ((uint32_t)m < n) {
+            /* 2^32 mod n: products whose low word is below it are the surplus. */
+            uint32_t threshold = (0u - n) % n;
+            unsigned redraws = 0;
+            while ((uint32_t)m < threshold && redraws < GNP_RNG_MAX_REDRAWS) {
+                m = (uint64_t)gnp_rng_next(rng) * n;
+                redraws++;
+            }
+        }
+        return (uint32_t)(m >> 32);
+    }
 }

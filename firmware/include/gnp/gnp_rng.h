@@ -41,9 +41,11 @@ static inline uint16_t gnp_rng_u15(gnp_rng_t *rng)
 
 /*
  * Uniform in 0..n-1 for 1 <= n, without modulo bias (Lemire's multiply and
- * reject).  A redraw happens with probability below n / 2^32 per draw; at
- * most GNP_RNG_MAX_REDRAWS are made so the work stays bounded (the bias left
- * by that cap is below (n / 2^32)^8).
+ * reject).  For n <= 2^16 it multiplies the draw's top 16 bits by n in 32
+ * bits (a redraw with probability below n / 2^16); larger n use all 32 bits
+ * and a 64-bit product (probability below n / 2^32).  At most
+ * GNP_RNG_MAX_REDRAWS are made so the work stays bounded; the bias left by
+ * that cap is below (n / 2^16)^8, 1e-36 for the agent's n = 2.
  */
 #define GNP_RNG_MAX_REDRAWS 8
 uint32_t gnp_rng_below(gnp_rng_t *rng, uint32_t n);
