@@ -59,12 +59,24 @@ SMALL_DEFS  := -DGNP_MAX_NODES=6 -DGNP_SUBNODES=3 -DGNP_CONNECTIONS=1
 all: firmware-lib gnp
 
 help:
-	@echo "make deps           install the Debian packages the project needs"
-	@echo "make test           build and run every test (ends with 'N passed, N failed')"
-	@echo "make firmware-lib   the core for the host and for Cortex-M0+, with sizes"
-	@echo "make check-nomalloc fail if the core uses heap, stdio, floats or mutable globals"
-	@echo "make sizes          agent RAM (sizeof) and the Cortex-M0+ library size"
-	@echo "make clean          remove build/"
+	@echo "make deps            install the Debian packages the project needs"
+	@echo "make test            build and run every test (ends with 'N passed, N failed')"
+	@echo "make train           train a controller (PRESET GENERATIONS POPULATION SEED THREADS RUN)"
+	@echo "make gnp             the gnp program (build/gnp; gnp --help lists its commands)"
+	@echo "make firmware        robot and emulator images for GENOME (default trained), sizes, stack"
+	@echo "make emu-test        replay traces on the host and under QEMU, compare byte for byte"
+	@echo "make firmware-bench  instructions per control step on the emulated Cortex-M0 / M3"
+	@echo "make bench           simulator robot-steps/s and callgrind instructions per step"
+	@echo "make reproduce       the paper's experiment into results/RESULTS (RUNS GENERATIONS ...)"
+	@echo "make reproduce-quick every stage of it at a small scale (about 10 minutes)"
+	@echo "make analysis        remake tables, figures and REPORT.md of results/RESULTS"
+	@echo "make sim-plots       the simulator's documentation figures"
+	@echo "make firmware-lib    the core for the host and for Cortex-M0+, with sizes"
+	@echo "make check-nomalloc  fail if the core uses heap, stdio, floats or mutable globals"
+	@echo "make sizes           agent RAM (sizeof) and the Cortex-M0+ library size"
+	@echo "make fuzz-io-genome  libFuzzer on the genome file reader (FUZZ_SECONDS)"
+	@echo "make clean           remove build/"
+	@echo "V=1 shows full command lines; B=DIR builds elsewhere than build/"
 
 # ---- deps -------------------------------------------------------------------
 
