@@ -649,8 +649,17 @@ $(B)/host/tools/gnp_sizes: tests/gnp_sizes.c $(B)/host/libgnp.a
 	@mkdir -p $(@D)
 	$(Q)$(CC) $(HOST_CFLAGS) $^ -o $@
 
-sizes: $(B)/host/tools/gnp_sizes $(B)/arm/libgnp.a
+# The agent's size on the target itself (pointers are 4 bytes there): the
+# size of an object declared as sizeof(gnp_agent_t) bytes, read back by nm.
+$(B)/arm/tools/agent_size.o: firmware/include/gnp/gnp_agent.h
+	@mkdir -p $(@D)
+	$(Q)printf '#include "gnp/gnp_agent.h"\nconst char gnp_agent_size[sizeof(gnp_agent_t)] = {0};\n' | \
+	  $(ARM_CC) $(ARM_CFLAGS) -x c -c - -o $@
+
+sizes: $(B)/host/tools/gnp_sizes $(B)/arm/libgnp.a $(B)/arm/tools/agent_size.o
 	@$(B)/host/tools/gnp_sizes
+	@hex=$$($(ARM_NM) -S $(B)/arm/tools/agent_size.o | awk '/gnp_agent_size/ {print $$2}'); \
+	  printf 'agent state on Cortex-M0+: %d bytes RAM\n' "0x$$hex"
 	@$(ARM_SIZE) -t $(B)/arm/libgnp.a | awk '/TOTALS/ {printf "Cortex-M0+ core: text %d, data %d, bss %d bytes\n", $$1, $$2, $$3}'
 
 clean:
