@@ -219,7 +219,7 @@ static void test_checkpoint_round_trip_and_damage(void **state)
     info.log_bytes = 999;
     ga_rng_seed(&rng, 11);
     (void)ga_rng_next(&rng);
-    memcpy(info.rng, rng.s, sizeof info.rng);
+    memcpy(info.rng, rng.rng.s, sizeof info.rng);
     if (ga_checkpoint_save(path, &info, &pop, err, sizeof err) != 0) {
         fail_msg("%s", err);
     }
@@ -272,7 +272,7 @@ static void test_rng_and_seeds(void **state)
     for (k = 0; k < 5; k++) {
         (void)ga_rng_next(&a);
     }
-    assert_int_equal(ga_rng_restore(&b, a.s), 0);
+    assert_int_equal(ga_rng_restore(&b, a.rng.s), 0);
     for (k = 0; k < 100; k++) {
         assert_true(ga_rng_next(&a) == ga_rng_next(&b));
     }

@@ -12,6 +12,9 @@
 #include <time.h>
 
 #include "cli/cli.h"
+#include "ga/ga_config.h"
+#include "ga/ga_ops.h"
+#include "ga/ga_rand.h"
 #include "io/io_genome.h"
 #include "sim/sim_batch.h"
 #include "sim/sim_episode.h"
@@ -40,45 +43,6 @@ static void usage(FILE *out)
             "                       against its distance to a wall, at incidence 0, 30\n"
             "                       and 60 degrees (for analysis/sensor_response.py)\n"
             "  -h, --help           this text\n");
-}
-
-/* A random valid genome of the paper's shape: node 0 start, nodes 1..40
- * judgment (5 per sensor), 41..60 processing (10 per wheel); every sub node
- * draws its own parameters and connections; Q values 0. */
-static void random_genome(gnp_genome_t *g, sim_rng_t *rng)
-{
-    unsigned n = GNP_MAX_NODES < 61 ? GNP_MAX_NODES : 61;
-    unsigned i, ip, q, r;
-    memset(g, 0, sizeof *g);
-    g->format_version = GNP_GENOME_FORMAT_VERSION;
-    g->n_subnodes = GNP_SUBNODES;
-    g->n_connections = GNP_CONNECTIONS;
-    g->n_nodes = (uint16_t)n;
-    g->node[0].kind = GNP_NODE_START;
-    g->node[0].sub[0].branch[0].target[0] = (uint8_t)(1 + sim_rng_next(rng) % (n - 1));
-    for (i = 1; i < n; i++) {
-        int judgment = i <= (n - 1) * 2 / 3;
-        g->node[i].kind = judgment ? GNP_NODE_JUDGMENT : GNP_NODE_PROCESSING;
-        for (ip = 0; ip < GNP_SUBNODES; ip++) {
-            gnp_subnode_t *s = &g->node[i].sub[ip];
-            if (judgment) {
-                int beta = (int)(sim_rng_next(rng) % GNP_SENSOR_MAX);
-                s->function = (uint8_t)((i - 1) / 5 % GNP_SENSORS);
-                s->param[GNP_PARAM_BETA] = (int16_t)beta;
-                s->param[GNP_PARAM_ALPHA] =
-                    (int16_t)(beta + 1 + (int)(sim_rng_next(rng) % (uint64_t)(GNP_SENSOR_MAX - beta)));
-            } else {
-                s->function = (uint8_t)(i % GNP_WHEELS);
-                s->param[GNP_PARAM_SPEED] = (int16_t)((int)(sim_rng_next(rng) % 21) - 10);
-            }
-            for (q = 0; q < (judgment ? 2u : 1u); q++) {
-                for (r = 0; r < GNP_CONNECTIONS; r++) {
-                    s->branch[q].target[r] = (uint8_t)(1 + sim_rng_next(rng) % (n - 1));
-                }
-            }
-        }
-    }
-    g->checksum = gnp_genome_checksum(g);
 }
 
 static double now_s(void)
@@ -178,7 +142,7 @@ int cmd_bench(int argc, char **argv)
     gnp_genome_t *genomes = NULL;
     sim_job_t *jobs = NULL, *batch = NULL;
     sim_world_t *w = NULL;
-    sim_rng_t rng;
+    ga_rng_t rng;
     size_t k, n_genomes;
     uint64_t total_steps = 0, box2d = 0, contact = 0;
     double t0, t1, fit_sum = 0.0;
@@ -258,9 +222,14 @@ int cmd_bench(int argc, char **argv)
         }
         io_genome_meta_free(&meta);
     } else {
-        sim_rng_seed(&rng, seed);
+        /* The GA's own first generation (the paper's initialisation). */
+        ga_config_t cfg;
+        ga_ops_params_t ops;
+        ga_config_default(&cfg);
+        ops = ga_ops_params(&cfg);
+        ga_rng_seed(&rng, seed);
         for (k = 0; k < n_genomes; k++) {
-            random_genome(&genomes[k], &rng);
+            ga_genome_random(&genomes[k], &ops, ga_rng_rand(&rng));
         }
     }
     for (k = 0; k < episodes; k++) {

@@ -40,7 +40,7 @@ typedef struct {
     uint64_t robot_steps;
     double seconds;       /* wall time used so far */
     uint64_t log_bytes;   /* length of log.csv that goes with this state */
-    uint64_t rng[4];      /* the GA generator (ga_rng_t.s) */
+    uint64_t rng[4];      /* the GA generator (ga_rng_t.rng.s) */
 } ga_checkpoint_info_t;
 
 /* FNV-1a 64 of the effective configuration, with the settings that may

@@ -103,10 +103,8 @@ static void make_episode(const ga_evaluator_t *ev, const gnp_genome_t *genome, u
     ep->noise_sigma = ev->cfg.sensor_noise;
     ep->seed = ga_seed_mix(ev->cfg.seed, gen, index, trial);
     if (ev->random_start) {
-        /* A stream of its own, so the start does not correlate with the
-         * simulator's use of the seed. */
-        uint64_t h = ga_mix64(ep->seed ^ 0x5374617274506f73ull); /* "StartPos" */
-        ep->start = ev->arena->start[h % ev->arena->n_starts].pose;
+        /* The simulator's own pick: a seed stream apart from noise and agent. */
+        ep->start = sim_episode_pick_start(ev->arena, ep->seed)->pose;
     } else {
         ep->start = ev->start;
     }

@@ -10,9 +10,9 @@
  *   unit()    uniform real in [0, 1); "unit() < p" is the chance p, so
  *             p = 0 never happens and p = 1 always does
  *
- * The generator is xoshiro256** (Blackman and Vigna 2018): 256 bits of
- * state, period 2^256 - 1, seeded through splitmix64 so any 64-bit seed
- * gives a good state.  below() uses Lemire's multiply-and-reject, so it has
+ * The generator is the simulator's xoshiro256** (sim_rng.h: Blackman and
+ * Vigna 2018, 256 bits of state, seeded through splitmix64 so any 64-bit
+ * seed gives a good state).  below() uses Lemire's multiply-and-reject, so it has
  * no modulo bias; unit() takes the top 53 bits, so it is exact in a double.
  *
  * Seeds of the evaluations are not drawn from this generator: each one is
@@ -24,6 +24,8 @@
 #define GA_RAND_H
 
 #include <stdint.h>
+
+#include "sim/sim_rng.h"
 
 typedef struct ga_rand ga_rand_t;
 struct ga_rand {
@@ -50,11 +52,11 @@ static inline int ga_chance(ga_rand_t *r, double p)
     return r->unit(r) < p;
 }
 
-/* xoshiro256**: the generator of real runs.  `base` must stay the first
- * member: the interface's calls cast it back to the generator. */
+/* The generator of real runs.  `base` must stay the first member: the
+ * interface's calls cast it back to the generator. */
 typedef struct {
     ga_rand_t base;
-    uint64_t s[4];
+    sim_rng_t rng; /* rng.s is the state a checkpoint saves */
 } ga_rng_t;
 
 /* Seed from any 64-bit value (splitmix64 expansion). */
@@ -73,13 +75,10 @@ static inline ga_rand_t *ga_rng_rand(ga_rng_t *rng)
  * be all zero.  Returns 0 on success, -1 if it is. */
 int ga_rng_restore(ga_rng_t *rng, const uint64_t state[4]);
 
-/* splitmix64's finaliser: a bijection of 64-bit values with full avalanche. */
-uint64_t ga_mix64(uint64_t x);
-
 /*
  * The seed of one evaluation:
  *
- *   h = mix64(run_seed + K)
+ *   h = mix64(run_seed + K)          (mix64 = sim_mix64, splitmix64's finaliser)
  *   h = mix64(h ^ generation * K1) ; h = mix64(h ^ individual * K2)
  *   h = mix64(h ^ trial * K3)
  *

@@ -364,7 +364,7 @@ static int loop(run_t *run, ga_train_result_t *res, char *err, size_t err_len)
             run->info.next_gen = gen + 1;
             run->info.seconds = base_seconds + (now_seconds() - session_start);
             run->info.log_bytes = ga_log_bytes(&run->log);
-            memcpy(run->info.rng, run->rng.s, sizeof run->info.rng);
+            memcpy(run->info.rng, run->rng.rng.s, sizeof run->info.rng);
             if (ga_checkpoint_save(run->paths[P_CHECKPOINT], &run->info, &run->cur, err,
                                    err_len) != 0) {
                 return GA_TRAIN_FAILED;

@@ -6,7 +6,7 @@
 
 #define GOLDEN_GAMMA 0x9e3779b97f4a7c15ull
 
-static uint64_t splitmix64_mix(uint64_t z)
+uint64_t sim_mix64(uint64_t z)
 {
     z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
     z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
@@ -15,7 +15,7 @@ static uint64_t splitmix64_mix(uint64_t z)
 
 uint64_t sim_seed_derive(uint64_t seed, uint64_t stream)
 {
-    return splitmix64_mix(seed + (stream + 1u) * GOLDEN_GAMMA);
+    return sim_mix64(seed + (stream + 1u) * GOLDEN_GAMMA);
 }
 
 static void zig_init(void);
@@ -29,7 +29,7 @@ void sim_rng_seed(sim_rng_t *rng, uint64_t seed)
     pthread_once(&zig_once, zig_init);
     for (k = 0; k < 4; k++) {
         seed += GOLDEN_GAMMA;
-        rng->s[k] = splitmix64_mix(seed);
+        rng->s[k] = sim_mix64(seed);
     }
 }
 

@@ -21,6 +21,10 @@ typedef struct {
     uint64_t s[4];
 } sim_rng_t;
 
+/* splitmix64's finaliser: a bijection of 64-bit values with full avalanche
+ * (the trainer's seed mixing uses it too). */
+uint64_t sim_mix64(uint64_t x);
+
 /* splitmix64's output function applied to seed + stream * golden gamma:
  * derives independent 64-bit seeds from one seed (stream 0, 1, 2, ...). */
 uint64_t sim_seed_derive(uint64_t seed, uint64_t stream);
