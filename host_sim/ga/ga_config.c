@@ -1,10 +1,10 @@
 /* ga_config.c - the settings table and what walks it (see ga_config.h). */
 #include "ga/ga_config.h"
+#include "io/io_file.h"
 
 #include <errno.h>
 #include <inttypes.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -139,17 +139,6 @@ void ga_config_default(ga_config_t *cfg)
     cfg->impl_steps = 3000;
 }
 
-static void set_err(char *err, size_t len, const char *fmt, ...)
-{
-    va_list ap;
-    if (err == NULL || len == 0) {
-        return;
-    }
-    va_start(ap, fmt);
-    vsnprintf(err, len, fmt, ap);
-    va_end(ap);
-}
-
 static const setting_t *find_setting(const char *section, const char *key)
 {
     size_t k;
@@ -183,17 +172,17 @@ static int apply(ga_config_t *cfg, const setting_t *s, const char *value, char *
     case T_U64: {
         unsigned long long v;
         if (*value == '\0' || *value == '-' || *value == '+') {
-            set_err(why, len, "'%s' is not a non-negative integer", value);
+            io_set_err(why, len, "'%s' is not a non-negative integer", value);
             return -1;
         }
         errno = 0;
         v = strtoull(value, &end, 10);
         if (errno != 0 || *end != '\0') {
-            set_err(why, len, "'%s' is not a non-negative integer", value);
+            io_set_err(why, len, "'%s' is not a non-negative integer", value);
             return -1;
         }
         if ((double)v < s->min || (double)v > s->max) {
-            set_err(why, len, "%s is outside %.0f..%.0f", value, s->min, s->max);
+            io_set_err(why, len, "%s is outside %.0f..%.0f", value, s->min, s->max);
             return -1;
         }
         if (s->type == T_U32) {
@@ -208,11 +197,11 @@ static int apply(ga_config_t *cfg, const setting_t *s, const char *value, char *
         errno = 0;
         v = strtod(value, &end);
         if (*value == '\0' || errno != 0 || *end != '\0' || !isfinite(v)) {
-            set_err(why, len, "'%s' is not a number", value);
+            io_set_err(why, len, "'%s' is not a number", value);
             return -1;
         }
         if (v < s->min || v > s->max) {
-            set_err(why, len, "%s is outside %g..%g", value, s->min, s->max);
+            io_set_err(why, len, "%s is outside %g..%g", value, s->min, s->max);
             return -1;
         }
         *(double *)(void *)p = v;
@@ -227,7 +216,7 @@ static int apply(ga_config_t *cfg, const setting_t *s, const char *value, char *
             *(bool *)(void *)p = false;
             return 0;
         }
-        set_err(why, len, "'%s' is not true or false", value);
+        io_set_err(why, len, "'%s' is not true or false", value);
         return -1;
     case T_ENUM:
         for (k = 0; s->names[k] != NULL; k++) {
@@ -243,18 +232,18 @@ static int apply(ga_config_t *cfg, const setting_t *s, const char *value, char *
                 strncat(choices, k ? ", " : "", sizeof choices - strlen(choices) - 1);
                 strncat(choices, s->names[k], sizeof choices - strlen(choices) - 1);
             }
-            set_err(why, len, "'%s' is not one of %s", value, choices);
+            io_set_err(why, len, "'%s' is not one of %s", value, choices);
         }
         return -1;
     case T_STRING:
         if (strlen(value) >= s->size) {
-            set_err(why, len, "longer than %zu characters", s->size - 1);
+            io_set_err(why, len, "longer than %zu characters", s->size - 1);
             return -1;
         }
         memcpy(p, value, strlen(value) + 1);
         return 0;
     }
-    set_err(why, len, "unknown setting type");
+    io_set_err(why, len, "unknown setting type");
     return -1;
 }
 
@@ -284,12 +273,12 @@ static int on_setting(void *user, const char *section, const char *name, const c
         } else {
             snprintf(why, sizeof why, "unknown key '%s' in [%s]", name, section);
         }
-        set_err(ctx->err, ctx->err_len, "%s", why);
+        io_set_err(ctx->err, ctx->err_len, "%s", why);
         ctx->failed = 1;
         return 0;
     }
     if (apply(ctx->cfg, s, value, why, sizeof why) != 0) {
-        set_err(ctx->err, ctx->err_len, "[%s] %s: %s", section, name, why);
+        io_set_err(ctx->err, ctx->err_len, "[%s] %s: %s", section, name, why);
         ctx->failed = 1;
         return 0;
     }
@@ -304,7 +293,7 @@ int ga_config_load(ga_config_t *cfg, const char *path, char *err, size_t err_len
     int rc, ch, line = 1;
     long col = 0;
     if (f == NULL) {
-        set_err(err, err_len, "%s: cannot open: %s", path, strerror(errno));
+        io_set_err(err, err_len, "%s: cannot open: %s", path, strerror(errno));
         return -1;
     }
     /* inih reads a longer line as two and would report nonsense about the
@@ -314,7 +303,7 @@ int ga_config_load(ga_config_t *cfg, const char *path, char *err, size_t err_len
             line++;
             col = 0;
         } else if (++col >= INI_MAX_LINE - 1) {
-            set_err(err, err_len, "%s:%d: line longer than %d characters", path, line,
+            io_set_err(err, err_len, "%s:%d: line longer than %d characters", path, line,
                     INI_MAX_LINE - 2);
             fclose(f);
             return -1;
@@ -330,12 +319,12 @@ int ga_config_load(ga_config_t *cfg, const char *path, char *err, size_t err_len
         return 0;
     }
     if (rc < 0) {
-        set_err(err, err_len, "%s: cannot read", path);
+        io_set_err(err, err_len, "%s: cannot read", path);
     } else if (ctx.failed) {
         /* inih returns the line of the first line its handler rejected. */
-        set_err(err, err_len, "%s:%d: %s", path, rc, msg);
+        io_set_err(err, err_len, "%s:%d: %s", path, rc, msg);
     } else {
-        set_err(err, err_len, "%s:%d: syntax error (expected [section] or key = value)", path,
+        io_set_err(err, err_len, "%s:%d: syntax error (expected [section] or key = value)", path,
                 rc);
     }
     return -1;
@@ -350,18 +339,18 @@ int ga_config_set(ga_config_t *cfg, const char *dotted_key, const char *value, c
     char why[GA_ERR_LEN / 2];
     size_t n;
     if (dot == NULL || (n = (size_t)(dot - dotted_key)) == 0 || n >= sizeof section) {
-        set_err(err, err_len, "'%s': expected section.key (e.g. ga.population)", dotted_key);
+        io_set_err(err, err_len, "'%s': expected section.key (e.g. ga.population)", dotted_key);
         return -1;
     }
     memcpy(section, dotted_key, n);
     section[n] = '\0';
     s = find_setting(section, dot + 1);
     if (s == NULL) {
-        set_err(err, err_len, "'%s': unknown setting (gnp train --help lists them)", dotted_key);
+        io_set_err(err, err_len, "'%s': unknown setting (gnp train --help lists them)", dotted_key);
         return -1;
     }
     if (apply(cfg, s, value, why, sizeof why) != 0) {
-        set_err(err, err_len, "%s: %s", dotted_key, why);
+        io_set_err(err, err_len, "%s: %s", dotted_key, why);
         return -1;
     }
     return 0;
@@ -374,7 +363,7 @@ int ga_config_set_assignment(ga_config_t *cfg, const char *assignment, char *err
     const char *eq = strchr(assignment, '=');
     size_t n;
     if (eq == NULL || (n = (size_t)(eq - assignment)) == 0 || n >= sizeof key) {
-        set_err(err, err_len, "'%s': expected section.key=value", assignment);
+        io_set_err(err, err_len, "'%s': expected section.key=value", assignment);
         return -1;
     }
     memcpy(key, assignment, n);
@@ -428,62 +417,62 @@ int ga_config_check(const ga_config_t *cfg, char *err, size_t err_len)
     uint64_t sum = (uint64_t)cfg->elite + cfg->crossover + cfg->mutation;
     ga_counts_t c;
     if (cfg->subnodes != GNP_SUBNODES) {
-        set_err(err, err_len, "network.subnodes = %u, but this build has GNP_SUBNODES = %d",
+        io_set_err(err, err_len, "network.subnodes = %u, but this build has GNP_SUBNODES = %d",
                 cfg->subnodes, GNP_SUBNODES);
         return -1;
     }
     if (cfg->connections != GNP_CONNECTIONS) {
-        set_err(err, err_len,
+        io_set_err(err, err_len,
                 "network.connections = %u, but this build has GNP_CONNECTIONS = %d",
                 cfg->connections, GNP_CONNECTIONS);
         return -1;
     }
     if (nodes > GNP_MAX_NODES) {
-        set_err(err, err_len,
+        io_set_err(err, err_len,
                 "network.judgment_nodes + network.processing_nodes + 1 = %u is more than the "
                 "build's GNP_MAX_NODES = %d",
                 nodes, GNP_MAX_NODES);
         return -1;
     }
     if (sum == 0) {
-        set_err(err, err_len, "ga.elite + ga.crossover + ga.mutation is 0");
+        io_set_err(err, err_len, "ga.elite + ga.crossover + ga.mutation is 0");
         return -1;
     }
     if (sum == cfg->population && cfg->crossover % 2 != 0) {
-        set_err(err, err_len, "ga.crossover = %u must be even (children come in pairs)",
+        io_set_err(err, err_len, "ga.crossover = %u must be even (children come in pairs)",
                 cfg->crossover);
         return -1;
     }
     c = ga_config_counts(cfg);
     if (c.elite + c.crossover + c.mutation != cfg->population) {
-        set_err(err, err_len, "ga.elite/crossover/mutation do not fit ga.population = %u",
+        io_set_err(err, err_len, "ga.elite/crossover/mutation do not fit ga.population = %u",
                 cfg->population);
         return -1;
     }
     if (c.elite >= cfg->population) {
-        set_err(err, err_len, "ga.elite leaves no offspring in a population of %u",
+        io_set_err(err, err_len, "ga.elite leaves no offspring in a population of %u",
                 cfg->population);
         return -1;
     }
     if (!valid_name(cfg->name, 1)) {
-        set_err(err, err_len, "run.name = '%s': use 1..63 of A-Z a-z 0-9 _ -", cfg->name);
+        io_set_err(err, err_len, "run.name = '%s': use 1..63 of A-Z a-z 0-9 _ -", cfg->name);
         return -1;
     }
     if (!valid_name(cfg->case_name, 0)) {
-        set_err(err, err_len, "run.case = '%s': use 0..15 of A-Z a-z 0-9 _ -", cfg->case_name);
+        io_set_err(err, err_len, "run.case = '%s': use 0..15 of A-Z a-z 0-9 _ -", cfg->case_name);
         return -1;
     }
     if (cfg->arena[0] == '\0') {
-        set_err(err, err_len, "episode.arena is empty");
+        io_set_err(err, err_len, "episode.arena is empty");
         return -1;
     }
     /* The effective configuration must read back (INI lines <= 198). */
     if (strlen(cfg->arena) > 180) {
-        set_err(err, err_len, "episode.arena: path longer than 180 characters");
+        io_set_err(err, err_len, "episode.arena: path longer than 180 characters");
         return -1;
     }
     if (cfg->start[0] == '\0') {
-        set_err(err, err_len, "episode.start is empty");
+        io_set_err(err, err_len, "episode.start is empty");
         return -1;
     }
     return 0;

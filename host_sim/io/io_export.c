@@ -58,20 +58,6 @@ static void out_printf(out_t *o, const char *fmt, ...)
     }
 }
 
-static void export_err(char *err, size_t err_len, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-
-static void export_err(char *err, size_t err_len, const char *fmt, ...)
-{
-    va_list ap;
-    if (err == NULL || err_len == 0) {
-        return;
-    }
-    va_start(ap, fmt);
-    vsnprintf(err, err_len, fmt, ap);
-    va_end(ap);
-}
-
 /* Characters safe inside a C comment and a string literal. */
 static void sanitize(char *dst, size_t dst_len, const char *src)
 {
@@ -164,23 +150,23 @@ char *io_export_header_text(const gnp_genome_t *g, const io_genome_meta_t *meta_
         meta = &defaults;
     }
     if (g == NULL) {
-        export_err(err, err_len, "no genome");
+        io_set_err(err, err_len, "no genome");
         return NULL;
     }
     if (gnp_genome_validate(g, &fault) != GNP_OK) {
         io_genome_fault_text(g, &fault, why, sizeof why);
-        export_err(err, err_len, "invalid genome, not exported: %s", why);
+        io_set_err(err, err_len, "invalid genome, not exported: %s", why);
         return NULL;
     }
     if (io_genome_meta_check(meta, why, sizeof why) != 0) {
-        export_err(err, err_len, "invalid metadata, not exported: %s", why);
+        io_set_err(err, err_len, "invalid metadata, not exported: %s", why);
         return NULL;
     }
     has_fitness = !isnan(meta->fitness);
     if (has_fitness) {
         double scaled = meta->fitness * 1e6;
         if (!(fabs(scaled) <= 2147483647.0)) {
-            export_err(err, err_len, "fitness %g does not fit GNP_EXPORTED_FITNESS_PPM (int32, ppm)",
+            io_set_err(err, err_len, "fitness %g does not fit GNP_EXPORTED_FITNESS_PPM (int32, ppm)",
                      meta->fitness);
             return NULL;
         }
@@ -278,7 +264,7 @@ char *io_export_header_text(const gnp_genome_t *g, const io_genome_meta_t *meta_
     out_printf(&o, "#endif /* GNP_EXPORTED_GENOME_%s_H */\n", guard);
     if (o.oom) {
         free(o.buf);
-        export_err(err, err_len, "out of memory");
+        io_set_err(err, err_len, "out of memory");
         return NULL;
     }
     return o.buf;
@@ -291,7 +277,7 @@ int io_export_header(const char *path, const gnp_genome_t *g, const io_genome_me
     char *text = io_export_header_text(g, meta, source, why, sizeof why);
     int rc;
     if (text == NULL) {
-        export_err(err, err_len, "%s: %s", path, why);
+        io_set_err(err, err_len, "%s: %s", path, why);
         return -1;
     }
     rc = io_file_write_atomic(path, text, strlen(text), err, err_len);

@@ -2,6 +2,7 @@
 #include "io/io_file.h"
 
 #include <errno.h>
+#include <stdarg.h>
 #include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -15,6 +16,17 @@ static int fail_errno(char *err, size_t err_len, const char *path, const char *w
         snprintf(err, err_len, "%s: %s: %s", path, what, strerror(e));
     }
     return -1;
+}
+
+void io_set_err(char *err, size_t err_len, const char *fmt, ...)
+{
+    va_list ap;
+    if (err == NULL || err_len == 0) {
+        return;
+    }
+    va_start(ap, fmt);
+    vsnprintf(err, err_len, fmt, ap);
+    va_end(ap);
 }
 
 int io_file_read(const char *path, size_t max_len, char **data, size_t *len, char *err,

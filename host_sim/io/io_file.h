@@ -18,6 +18,10 @@
 /* Read the whole file into a new NUL-terminated buffer (free() it).
  * Files longer than max_len bytes are refused: data files are small, and a
  * cap keeps a wrong path (a device, a log) from eating memory. */
+/* printf into a caller's error buffer (nothing when err is NULL or
+ * err_len 0): the one way host modules fill their `err` arguments. */
+void io_set_err(char *err, size_t err_len, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+
 int io_file_read(const char *path, size_t max_len, char **data, size_t *len, char *err,
                  size_t err_len);
 

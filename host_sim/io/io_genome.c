@@ -25,20 +25,6 @@
 /* Width under which a config object or array is printed on one line. */
 #define INLINE_WIDTH 96
 
-static void set_err(char *err, size_t err_len, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-
-static void set_err(char *err, size_t err_len, const char *fmt, ...)
-{
-    va_list ap;
-    if (err == NULL || err_len == 0) {
-        return;
-    }
-    va_start(ap, fmt);
-    vsnprintf(err, err_len, fmt, ap);
-    va_end(ap);
-}
-
 /* ---- metadata ----------------------------------------------------------- */
 
 void io_genome_meta_init(io_genome_meta_t *meta)
@@ -62,7 +48,7 @@ int io_genome_meta_copy(io_genome_meta_t *dst, const io_genome_meta_t *src, char
     if (src->config != NULL) {
         dst->config = cJSON_Duplicate(src->config, 1);
         if (dst->config == NULL) {
-            set_err(err, err_len, "out of memory copying the config");
+            io_set_err(err, err_len, "out of memory copying the config");
             return -1;
         }
     }
@@ -75,13 +61,13 @@ int io_genome_meta_set_config_json(io_genome_meta_t *meta, const char *json, cha
     const char *end = NULL;
     cJSON *c = cJSON_ParseWithOpts(json, &end, 1);
     if (c == NULL) {
-        set_err(err, err_len, "config: not valid JSON at offset %ld",
+        io_set_err(err, err_len, "config: not valid JSON at offset %ld",
                 end != NULL ? (long)(end - json) : 0L);
         return -1;
     }
     if (!cJSON_IsObject(c)) {
         cJSON_Delete(c);
-        set_err(err, err_len, "config: must be a JSON object");
+        io_set_err(err, err_len, "config: must be a JSON object");
         return -1;
     }
     cJSON_Delete(meta->config);
@@ -119,22 +105,22 @@ int io_genome_meta_check(const io_genome_meta_t *meta, char *err, size_t err_len
 {
     const char *why = name_problem(meta->name, sizeof meta->name, false);
     if (why != NULL) {
-        set_err(err, err_len, "name \"%.*s\": %s (1..%d characters)", (int)(sizeof meta->name - 1),
+        io_set_err(err, err_len, "name \"%.*s\": %s (1..%d characters)", (int)(sizeof meta->name - 1),
                 meta->name, why, IO_GENOME_NAME_MAX - 1);
         return -1;
     }
     why = name_problem(meta->case_name, sizeof meta->case_name, true);
     if (why != NULL) {
-        set_err(err, err_len, "case \"%.*s\": %s (0..%d characters)",
+        io_set_err(err, err_len, "case \"%.*s\": %s (0..%d characters)",
                 (int)(sizeof meta->case_name - 1), meta->case_name, why, IO_GENOME_CASE_MAX - 1);
         return -1;
     }
     if (isinf(meta->fitness)) {
-        set_err(err, err_len, "fitness is infinite (use NaN for \"not measured\")");
+        io_set_err(err, err_len, "fitness is infinite (use NaN for \"not measured\")");
         return -1;
     }
     if (meta->config != NULL && !cJSON_IsObject(meta->config)) {
-        set_err(err, err_len, "config must be a JSON object");
+        io_set_err(err, err_len, "config must be a JSON object");
         return -1;
     }
     return 0;
@@ -514,15 +500,15 @@ char *io_genome_to_json(const gnp_genome_t *g, const io_genome_meta_t *meta_in, 
     }
     if (g == NULL || gnp_genome_validate(g, &fault) != GNP_OK) {
         if (g == NULL) {
-            set_err(err, err_len, "no genome");
+            io_set_err(err, err_len, "no genome");
         } else {
             io_genome_fault_text(g, &fault, why, sizeof why);
-            set_err(err, err_len, "invalid genome, not written: %s", why);
+            io_set_err(err, err_len, "invalid genome, not written: %s", why);
         }
         return NULL;
     }
     if (io_genome_meta_check(meta, why, sizeof why) != 0) {
-        set_err(err, err_len, "invalid metadata, not written: %s", why);
+        io_set_err(err, err_len, "invalid metadata, not written: %s", why);
         return NULL;
     }
 
@@ -559,7 +545,7 @@ char *io_genome_to_json(const gnp_genome_t *g, const io_genome_meta_t *meta_in, 
     sb_puts(&sb, "  ]\n}\n");
     if (sb.oom) {
         free(sb.buf);
-        set_err(err, err_len, "out of memory");
+        io_set_err(err, err_len, "out of memory");
         return NULL;
     }
     return sb.buf;
@@ -572,7 +558,7 @@ int io_genome_save(const char *path, const gnp_genome_t *g, const io_genome_meta
     char *text = io_genome_to_json(g, meta, why, sizeof why);
     int rc;
     if (text == NULL) {
-        set_err(err, err_len, "%s: %s", path, why);
+        io_set_err(err, err_len, "%s: %s", path, why);
         return -1;
     }
     rc = io_file_write_atomic(path, text, strlen(text), err, err_len);
@@ -591,7 +577,7 @@ struct cJSON *io_genome_to_cjson(const gnp_genome_t *g, const io_genome_meta_t *
     root = cJSON_Parse(text);
     free(text);
     if (root == NULL) {
-        set_err(err, err_len, "out of memory");
+        io_set_err(err, err_len, "out of memory");
     }
     return root;
 }
@@ -616,9 +602,9 @@ static int perr(const ctx_t *c, const char *where, const char *fmt, ...)
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
     if (where[0] != '\0') {
-        set_err(c->err, c->err_len, "%s: %s: %s", c->source, where, msg);
+        io_set_err(c->err, c->err_len, "%s: %s: %s", c->source, where, msg);
     } else {
-        set_err(c->err, c->err_len, "%s: %s", c->source, msg);
+        io_set_err(c->err, c->err_len, "%s: %s", c->source, msg);
     }
     return -1;
 }
@@ -1216,19 +1202,19 @@ int io_genome_from_json(const char *text, size_t len, const char *source, gnp_ge
     if (k < len) {
         unsigned long line, col;
         line_col(text, k, &line, &col);
-        set_err(err, err_len, "%s:%lu:%lu: NUL byte: not a text file", src, line, col);
+        io_set_err(err, err_len, "%s:%lu:%lu: NUL byte: not a text file", src, line, col);
         return -1;
     }
     for (k = 0; k < len && (text[k] == ' ' || text[k] == '\n' || text[k] == '\r' || text[k] == '\t');
          k++) {
     }
     if (k == len) {
-        set_err(err, err_len, "%s: empty file, not a genome", src);
+        io_set_err(err, err_len, "%s: empty file, not a genome", src);
         return -1;
     }
     copy = malloc(len + 1);
     if (copy == NULL) {
-        set_err(err, err_len, "%s: out of memory", src);
+        io_set_err(err, err_len, "%s: out of memory", src);
         return -1;
     }
     memcpy(copy, text, len);
@@ -1247,7 +1233,7 @@ int io_genome_from_json(const char *text, size_t len, const char *source, gnp_ge
         }
         line_col(copy, pos, &line, &col);
         if (pos >= len) {
-            set_err(err, err_len, "%s:%lu:%lu: not valid JSON: unexpected end of file (truncated?)",
+            io_set_err(err, err_len, "%s:%lu:%lu: not valid JSON: unexpected end of file (truncated?)",
                     src, line, col);
         } else {
             char near[24];
@@ -1257,7 +1243,7 @@ int io_genome_from_json(const char *text, size_t len, const char *source, gnp_ge
                 near[n] = (ch >= 0x20 && ch < 0x7f) ? (char)ch : '?';
             }
             near[n] = '\0';
-            set_err(err, err_len, "%s:%lu:%lu: not valid JSON near \"%s\"", src, line, col, near);
+            io_set_err(err, err_len, "%s:%lu:%lu: not valid JSON near \"%s\"", src, line, col, near);
         }
         free(copy);
         return -1;
