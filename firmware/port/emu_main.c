@@ -65,26 +65,6 @@ static int emu_write(void *ctx, const uint8_t *buf, uint32_t n)
     return 0;
 }
 
-/* Split the command line in place at spaces; returns the word count. */
-static unsigned split_words(char *line, char *words[], unsigned max)
-{
-    unsigned n = 0;
-    char *p = line;
-    while (*p != '\0' && n < max) {
-        while (*p == ' ') {
-            *p++ = '\0';
-        }
-        if (*p == '\0') {
-            break;
-        }
-        words[n++] = p;
-        while (*p != ' ' && *p != '\0') {
-            p++;
-        }
-    }
-    return n;
-}
-
 #ifdef GNP_EMU_BENCH
 /* SysTick, the one timer every Cortex-M has (ARMv6-M / ARMv7-M ARM, B3.3). */
 #define SYST_CSR (*(volatile uint32_t *)0xE000E010u)
@@ -166,7 +146,7 @@ int main(void)
 #endif
 
     /* argv[0] is the program name, then the trace and the result paths. */
-    if (gnp_sh_cmdline(cmdline, sizeof cmdline) != 0 || split_words(cmdline, words, 4) != 3u) {
+    if (gnp_sh_cmdline(cmdline, sizeof cmdline) != 0 || gnp_sh_split_words(cmdline, words, 4) != 3u) {
         gnp_sh_puts("usage: emu_replay TRACE RESULT (via -semihosting-config arg=...)\n");
         gnp_sh_exit(GNP_EXIT_USAGE);
     }

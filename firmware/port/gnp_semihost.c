@@ -93,3 +93,22 @@ void gnp_sh_exit(uint32_t code)
         /* not reached under QEMU; on a board without a debugger, stay here */
     }
 }
+
+unsigned gnp_sh_split_words(char *line, char *words[], unsigned max)
+{
+    unsigned n = 0;
+    char *p = line;
+    while (*p != '\0' && n < max) {
+        while (*p == ' ') {
+            *p++ = '\0';
+        }
+        if (*p == '\0') {
+            break;
+        }
+        words[n++] = p;
+        while (*p != ' ' && *p != '\0') {
+            p++;
+        }
+    }
+    return n;
+}

@@ -29,6 +29,10 @@ int32_t gnp_sh_flen(int32_t fd);
 /* The command line QEMU was given (-semihosting-config arg=...), NUL
  * terminated, in buf[0..size-1]; 0 on success, -1 if none or too long. */
 int gnp_sh_cmdline(char *buf, uint32_t size);
+
+/* Split a command line in place at spaces into at most max words; returns
+ * the word count. */
+unsigned gnp_sh_split_words(char *line, char *words[], unsigned max);
 /* Write a NUL-terminated string to QEMU's stdout (SYS_WRITE0). */
 void gnp_sh_puts(const char *s);
 /* SYS_EXIT_EXTENDED: QEMU exits with this status. */

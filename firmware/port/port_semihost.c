@@ -59,25 +59,6 @@ static void stop(uint32_t code, const char *why)
     gnp_sh_exit(code);
 }
 
-static unsigned split_words(char *line, char *words[], unsigned max)
-{
-    unsigned n = 0;
-    char *p = line;
-    while (*p != '\0' && n < max) {
-        while (*p == ' ') {
-            *p++ = '\0';
-        }
-        if (*p == '\0') {
-            break;
-        }
-        words[n++] = p;
-        while (*p != ' ' && *p != '\0') {
-            p++;
-        }
-    }
-    return n;
-}
-
 void gnp_port_init(void)
 {
     static char cmdline[256];
@@ -86,7 +67,7 @@ void gnp_port_init(void)
     gnp_trace_header_t h;
     int32_t len;
 
-    if (gnp_sh_cmdline(cmdline, sizeof cmdline) != 0 || split_words(cmdline, words, 4) != 3u) {
+    if (gnp_sh_cmdline(cmdline, sizeof cmdline) != 0 || gnp_sh_split_words(cmdline, words, 4) != 3u) {
         stop(EXIT_USAGE, "usage: robot TRACE WHEELS (via -semihosting-config arg=...)\n");
     }
     board.in = gnp_sh_open(words[1], GNP_SH_MODE_RB);
