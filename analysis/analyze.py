@@ -43,7 +43,7 @@ def ordered(cases):
 def best_run(eval_csv):
     runs = gnp_stats.by_case(gnp_stats.read_eval_csv([eval_csv]))
     if len(runs) != 1:
-        raise SystemExit(f"{eval_csv}: expected exactly one case, found {len(runs)}")
+        raise gnp_stats.BadInput(f"{eval_csv}: expected exactly one case, found {len(runs)}")
     (by_run,) = runs.values()
     return max(by_run, key=lambda r: (float(np.mean(by_run[r])), -r))
 
@@ -57,10 +57,21 @@ def fmt(x, d=4):
     return gnp_stats.fmt(x, d)
 
 
-def draw_trace(ax, pt, arena_path, trace):
+def trace_arena(results, meta, phase):
+    """The arena a trace ran in: the copy in RESULTS/arenas/ (reproduce.sh
+    keeps one, so the directory is self-contained), else the path the trace
+    names, else the project's arena of that phase."""
+    named = meta.get("arena") or ARENAS[phase]
+    for path in (os.path.join(results, "arenas", os.path.basename(named)), named):
+        if os.path.exists(path):
+            return path
+    raise gnp_stats.BadInput(f"{results}: the arena of the {phase} trace ({named}) is missing")
+
+
+def draw_trace(ax, pt, results, phase, trace):
     """One trajectory over its arena's walls (the simulator's readers)."""
-    _name, walls, _starts = pt.read_arena(arena_path)
     meta, xs, ys, _rewards = pt.read_trajectory(trace)
+    _name, walls, _starts = pt.read_arena(trace_arena(results, meta, phase))
     for kind, pts in walls:
         ax.plot([p[0] for p in pts], [p[1] for p in pts], color="black",
                 linewidth=2.0 if kind == "boundary" else 1.6)
@@ -95,7 +106,10 @@ def draw_fig7(results, cases, out):
             trace = os.path.join(results, "traces", f"{c}_{phase}.csv")
             ax = axes[row][col]
             if os.path.exists(trace):
-                draw_trace(ax, plot_trajectory, ARENAS[phase], trace)
+                try:
+                    draw_trace(ax, plot_trajectory, results, phase, trace)
+                except plot_trajectory.BadInput as e:
+                    raise gnp_stats.BadInput(str(e))
             ax.set_title(f"TSRL({c}) in the {phase} arena" if c in ("A", "B") else f"{c} in the {phase} arena",
                          fontsize=10)
     fig.tight_layout()
@@ -109,7 +123,7 @@ def analyze(results):
                   if not os.path.basename(p).startswith("visits_")}
     cases = ordered(eval_files)
     if not cases:
-        raise SystemExit(f"{results}: no eval/<case>.csv files")
+        raise gnp_stats.BadInput(f"{results}: no eval/<case>.csv files")
     rows = gnp_stats.read_eval_csv([eval_files[c] for c in cases])
     table, comparisons = gnp_stats.table3(rows, "B", "A")
     # The ablation: does the second stage (B vs RL) and learning at all (RL vs
@@ -136,13 +150,20 @@ def analyze(results):
         visits = os.path.join(results, "eval", f"visits_{c}.csv")
         if not os.path.exists(genome):
             continue
-        with open(genome) as f:
-            g = json.load(f)
+        try:
+            with open(genome) as f:
+                g = json.load(f)
+        except (OSError, ValueError) as e:
+            raise gnp_stats.BadInput(f"{genome}: {e}")
         run = best_run(eval_files[c])
         v = genome_dot.load_visits(visits, run) if os.path.exists(visits) else None
         dot = os.path.join(results, f"genome_{c}.dot")
+        try:
+            text = genome_dot.to_dot(g, v, used_only=v is not None)
+        except (KeyError, TypeError) as e:
+            raise gnp_stats.BadInput(f"{genome}: not a genome file ({e})")
         with open(dot, "w") as f:
-            f.write(genome_dot.to_dot(g, v, used_only=v is not None))
+            f.write(text)
         png = os.path.join(results, f"genome_{c}.png")
         drawings[c] = png if genome_dot.render_png(dot, png) else dot
 
@@ -236,7 +257,11 @@ def write_report(results, s, table3_md, fig7, drawings):
 
 def main(argv):
     if len(argv) == 3 and argv[1] == "--best-run":
-        print(best_run(argv[2]))
+        try:
+            print(best_run(argv[2]))
+        except gnp_stats.BadInput as e:
+            print(f"analyze.py: {e}", file=sys.stderr)
+            return 2
         return 0
     if len(argv) != 2 or argv[1].startswith("-"):
         print(__doc__)
@@ -244,7 +269,11 @@ def main(argv):
     if not os.path.isdir(argv[1]):
         print(f"analyze.py: {argv[1]}: not a directory", file=sys.stderr)
         return 2
-    s = analyze(argv[1])
+    try:
+        s = analyze(argv[1])
+    except gnp_stats.BadInput as e:
+        print(f"analyze.py: {e}", file=sys.stderr)
+        return 2
     print(open(os.path.join(argv[1], "table3.md")).read())
     print(f"analyze.py: wrote {argv[1]}/REPORT.md", file=sys.stderr)
     return 0 if s else 1

@@ -13,7 +13,12 @@ usage: fig8.py OUT.png CASE=RUN_DIR[,RUN_DIR...] [CASE=...]
 import csv
 import sys
 
+import os
+
 import matplotlib
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import gnp_stats  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -22,16 +27,22 @@ import numpy as np  # noqa: E402
 
 def read_best(path):
     gens, best = [], []
-    with open(path, newline="") as f:
+    try:
+        f = open(path, newline="")
+    except OSError as e:
+        raise gnp_stats.BadInput(f"{path}: cannot read: {e.strerror}")
+    with f:
         reader = csv.DictReader(f)
         if reader.fieldnames is None or "gen" not in reader.fieldnames or "best" not in reader.fieldnames:
-            raise SystemExit(f"{path}: needs columns 'gen' and 'best'")
+            raise gnp_stats.BadInput(f"{path}:1: needs columns 'gen' and 'best'")
         for line, row in enumerate(reader, start=2):
             try:
                 gens.append(int(row["gen"]))
                 best.append(float(row["best"]))
-            except ValueError as e:
-                raise SystemExit(f"{path}:{line}: {e}")
+            except (TypeError, ValueError) as e:
+                raise gnp_stats.BadInput(f"{path}:{line}: {e}")
+    if not gens:
+        raise gnp_stats.BadInput(f"{path}: no generations")
     return np.array(gens), np.array(best)
 
 
@@ -85,7 +96,11 @@ def main(argv):
             print(f"fig8.py: expected CASE=DIR[,DIR...], got '{arg}'", file=sys.stderr)
             return 2
         logs[case] = [d.rstrip("/") + "/log.csv" for d in dirs.split(",")]
-    print(draw(argv[1], logs))
+    try:
+        print(draw(argv[1], logs))
+    except gnp_stats.BadInput as e:
+        print(f"fig8.py: {e}", file=sys.stderr)
+        return 2
     return 0
 
 

@@ -16,24 +16,32 @@ import argparse
 import csv
 import json
 import math
+import os
 import shutil
 import subprocess
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from gnp_stats import BadInput  # noqa: E402
 
 WHEEL = {"right": "R", "left": "L"}
 
 
 def load_visits(path, run):
     counts = {}
-    with open(path, newline="") as f:
+    try:
+        f = open(path, newline="")
+    except OSError as e:
+        raise BadInput(f"{path}: cannot read: {e.strerror}")
+    with f:
         for line, row in enumerate(csv.DictReader(f), start=2):
             try:
                 if run is not None and int(row["run"]) != run:
                     continue
                 key = (int(row["node"]), int(row["sub"]), int(row["branch"]), int(row["conn"]))
                 counts[key] = counts.get(key, 0) + int(row["count"])
-            except (KeyError, ValueError) as e:
-                raise SystemExit(f"{path}:{line}: bad row ({e})")
+            except (KeyError, TypeError, ValueError) as e:
+                raise BadInput(f"{path}:{line}: bad row ({e})")
     return counts
 
 
@@ -128,9 +136,14 @@ def main(argv):
     except (OSError, ValueError) as e:
         print(f"genome_dot.py: {a.genome}: {e}", file=sys.stderr)
         return 2
-    visits = load_visits(a.visits, a.run) if a.visits else None
+    try:
+        visits = load_visits(a.visits, a.run) if a.visits else None
+        text = to_dot(genome, visits, a.used_only)
+    except (BadInput, KeyError, TypeError) as e:
+        print(f"genome_dot.py: {a.genome}: {e}", file=sys.stderr)
+        return 2
     with open(a.out, "w") as f:
-        f.write(to_dot(genome, visits, a.used_only))
+        f.write(text)
     if a.png:
         render_png(a.out, a.png)
     return 0

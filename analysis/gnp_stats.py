@@ -27,17 +27,35 @@ import numpy as np
 from scipy import stats
 
 
+class BadInput(Exception):
+    """A file the analysis cannot use; the message names file[:line]."""
+
+
+EVAL_COLUMNS = ("case", "run", "avg_reward")
+
+
 def read_eval_csv(paths):
-    """Rows of one or more eval CSVs as dicts; numeric fields converted."""
+    """Rows of one or more eval CSVs as dicts; numeric fields converted.
+    Raises BadInput naming the file and line of anything unusable."""
     rows = []
     for path in paths:
-        with open(path, newline="") as f:
-            for line, row in enumerate(csv.DictReader(f), start=2):
+        try:
+            f = open(path, newline="")
+        except OSError as e:
+            raise BadInput(f"{path}: cannot read: {e.strerror}")
+        with f:
+            reader = csv.DictReader(f)
+            missing = [c for c in EVAL_COLUMNS if c not in (reader.fieldnames or [])]
+            if missing:
+                raise BadInput(f"{path}:1: missing column(s) {', '.join(missing)}")
+            for line, row in enumerate(reader, start=2):
                 try:
                     row["avg_reward"] = float(row["avg_reward"])
                     row["run"] = int(row["run"])
-                except (KeyError, ValueError) as e:
-                    raise SystemExit(f"{path}:{line}: bad row ({e})")
+                    if not row["case"]:
+                        raise ValueError("empty case")
+                except (TypeError, ValueError) as e:
+                    raise BadInput(f"{path}:{line}: bad row ({e})")
                 rows.append(row)
     return rows
 
@@ -81,7 +99,9 @@ def compare(a, b):
     return res
 
 
-PAPER = {"A": {"mean": 0.070, "sd": 0.030}, "B": {"mean": 0.112, "sd": 0.031}, "p_one": 0.0065}
+# The paper's Table 3.  Its printed p (0.0065, labelled one-tailed) is what a
+# two-tailed Welch test gives for these figures with n = 10 per case.
+PAPER = {"A": {"mean": 0.070, "sd": 0.030}, "B": {"mean": 0.112, "sd": 0.031}, "p_printed": 0.0065}
 
 
 def table3(rows, high="B", low="A"):

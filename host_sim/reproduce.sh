@@ -75,7 +75,10 @@ case_method() {
 }
 for c in $CASES; do case_preset "$c" >/dev/null; done
 
-mkdir -p "$RESULTS/train" "$RESULTS/eval" "$RESULTS/traces"
+mkdir -p "$RESULTS/train" "$RESULTS/eval" "$RESULTS/traces" "$RESULTS/arenas"
+# The arenas travel with the results, so the directory alone remakes its
+# figures (analysis/analyze.py draws Figure 7 from these copies).
+cp "$TRAIN_ARENA" "$IMPL_ARENA" "$RESULTS/arenas/"
 # The scale of this reproduction, for the report (rewritten each time: a
 # resumed reproduction must use the same settings, checked below).
 settings=$(printf '%s\n' "CASES=$CASES" "RUNS=$RUNS" "GENERATIONS=${GENERATIONS:-preset}" \
@@ -119,7 +122,8 @@ train_time=$(date +%s)
 # ---- 2. implementation phase ---------------------------------------------------
 for c in $CASES; do
     out="$RESULTS/eval/$c.csv"
-    if [ -f "$out" ]; then
+    # gnp eval writes the visits file first, so both present = stage done.
+    if [ -f "$out" ] && [ -f "$RESULTS/eval/visits_$c.csv" ]; then
         say "case $c: implementation phase done already ($out)"
         continue
     fi

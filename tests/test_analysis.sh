@@ -31,8 +31,25 @@ got=$(awk -F, '$1 == "A" && $2 == "training run" { printf "%d %.10f\n", $3, $4 }
 sims=$(awk -F, '$1 == "A" && $2 == "simulation" { print $3 }' "$dir/r/table3.csv")
 rows=$(($(wc -l <"$dir/r/eval/A.csv") - 1))
 [ "$sims" = "$rows" ] || fail "case A simulations: table3.csv n = $sims, eval/A.csv has $rows rows"
-awk -F, '$1 == "B > A" { if (!($8 >= 0 && $8 <= 1 && $9 >= 0 && $9 <= 1)) exit 1; found = 1 }
-    END { exit found ? 0 : 1 }' "$dir/r/table3.csv" || fail "no B > A comparison with p-values in [0, 1]"
+# B > A per training run: Welch's t and df recomputed with awk from the run
+# means, and the one-tailed p on the side of "B greater" (p_two / 2 when
+# t > 0, 1 - p_two / 2 otherwise), which pins the direction of the test.
+welch=$(awk -F, 'FNR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
+    { k = $col["case"] SUBSEP $col["run"]; s[k] += $col["avg_reward"]; n[k]++ }
+    END {
+        for (k in s) { split(k, p, SUBSEP); m = s[k] / n[k]; c = p[1]
+                       cnt[c]++; sum[c] += m; sq[c] += m * m }
+        for (c in cnt) { mu[c] = sum[c] / cnt[c]; v[c] = (sq[c] - cnt[c] * mu[c] ^ 2) / (cnt[c] - 1) }
+        va = v["B"] / cnt["B"]; vb = v["A"] / cnt["A"]
+        printf "%.6f %.4f\n", (mu["B"] - mu["A"]) / sqrt(va + vb),
+               (va + vb) ^ 2 / (va ^ 2 / (cnt["B"] - 1) + vb ^ 2 / (cnt["A"] - 1))
+    }' "$dir/r/eval/A.csv" "$dir/r/eval/B.csv")
+got=$(awk -F, '$1 == "B > A" && $2 == "training run" { printf "%.6f %.4f\n", $6, $7 }' "$dir/r/table3.csv")
+[ "$welch" = "$got" ] || fail "B > A Welch t and df: table3.csv '$got', recomputed '$welch'"
+awk -F, '$1 == "B > A" && $2 == "training run" {
+        want = $6 > 0 ? $9 / 2 : 1 - $9 / 2; d = $8 - want; if (d < 0) d = -d
+        if (!($8 >= 0 && $8 <= 1) || d > 1e-9) exit 1; found = 1 }
+    END { exit found ? 0 : 1 }' "$dir/r/table3.csv" || fail "B > A one-tailed p is not on the B > A side"
 grep -q "## Table 3" "$dir/r/REPORT.md" || fail "REPORT.md has no Table 3"
 grep -Eq "B > A: \*\*(holds|does not hold)\*\*" "$dir/r/REPORT.md" || fail "REPORT.md does not judge B > A"
 
@@ -48,4 +65,10 @@ cmp -s "$dir/s1" "$dir/r/summary.json" || fail "summary.json differs on a second
 sed -i '3s/,[^,]*,\([^,]*\)$/,oops,\1/' "$dir/r/eval/B.csv"
 if "$PYTHON" analysis/analyze.py "$dir/r" >/dev/null 2>"$dir/err"; then fail "a bad eval row was accepted"; fi
 grep -q "eval/B.csv:3: bad row" "$dir/err" || { cat "$dir/err"; fail "the bad row is not named file:line"; }
+"$PYTHON" analysis/analyze.py "$dir/r" >/dev/null 2>&1
+[ $? -eq 2 ] || fail "a bad eval row does not exit 2"
+printf 'case,run\nA,1\n' >"$dir/r/eval/B.csv"
+"$PYTHON" analysis/analyze.py "$dir/r" >/dev/null 2>"$dir/err"
+[ $? -eq 2 ] && grep -q "eval/B.csv:1: missing column(s) avg_reward" "$dir/err" ||
+    { cat "$dir/err"; fail "a missing column is not named (or does not exit 2)"; }
 echo "test_analysis: ok"

@@ -11,6 +11,7 @@
 
 #include "ga/ga_checkpoint.h"
 #include "ga/ga_config.h"
+#include "sim/sim_episode.h"
 
 static char tmpdir[] = "/tmp/test_ga_config_XXXXXX";
 
@@ -78,13 +79,13 @@ static void test_defaults_are_table2(void **state)
 static void test_p15_rounding(void **state)
 {
     (void)state;
-    assert_int_equal(ga_p15_from_real(0.01), 328);
-    assert_int_equal(ga_p15_from_real(0.15), 4915);
-    assert_int_equal(ga_p15_from_real(0.15), GNP_P15_RATIO(15, 100));
-    assert_int_equal(ga_p15_from_real(0.70), GNP_P15_RATIO(70, 100));
-    assert_int_equal(ga_p15_from_real(0.9), 29491);
-    assert_int_equal(ga_p15_from_real(0.0), 0);
-    assert_int_equal(ga_p15_from_real(1.0), 32768);
+    assert_int_equal(sim_p15_from_real(0.01), 328);
+    assert_int_equal(sim_p15_from_real(0.15), 4915);
+    assert_int_equal(sim_p15_from_real(0.15), GNP_P15_RATIO(15, 100));
+    assert_int_equal(sim_p15_from_real(0.70), GNP_P15_RATIO(70, 100));
+    assert_int_equal(sim_p15_from_real(0.9), 29491);
+    assert_int_equal(sim_p15_from_real(0.0), 0);
+    assert_int_equal(sim_p15_from_real(1.0), 32768);
 }
 
 static void test_counts_keep_the_proportions(void **state)

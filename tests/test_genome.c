@@ -278,9 +278,6 @@ static void test_status_names(void **state)
 static void test_node_tables(void **state)
 {
     (void)state;
-    assert_int_equal(gnp_node_delay(GNP_NODE_START), 0);
-    assert_int_equal(gnp_node_delay(GNP_NODE_JUDGMENT), 1);
-    assert_int_equal(gnp_node_delay(GNP_NODE_PROCESSING), 5);
     assert_int_equal(gnp_node_branches(GNP_NODE_JUDGMENT), 2);
     assert_int_equal(gnp_node_branches(GNP_NODE_PROCESSING), 1);
 }

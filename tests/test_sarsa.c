@@ -3,8 +3,8 @@
  * The fixed-point update is compared with a double-precision implementation
  * of the same equation written here, over long runs of updates on a table
  * shaped like the agent's chains (rewards every few transitions, as at step
- * boundaries).  The stated bound: after 20000 updates no Q value is more
- * than 0.01 (41 LSB of Q3.12) from the double reference, for the paper's
+ * boundaries).  The stated bound: during 20000 updates no Q value is ever
+ * more than 0.01 (41 LSB of Q3.12) from the double reference, for the paper's
  * case A (alpha 0.10) and case B (alpha 0.70) with gamma 0.9. */
 #include "gnp_test_util.h"
 
@@ -22,7 +22,8 @@ static double ref_update(double q, double r, double q_next, double alpha, double
 }
 
 /* Runs n updates with fixed and double tables side by side; returns the
- * largest |fixed - double| seen at the end, and the mean |Q|. */
+ * largest |fixed - double| seen at any update of the run, and the final
+ * mean |Q|. */
 static double run_chain(gnp_p15_t alpha, gnp_p15_t gamma, int n, unsigned seed, double *mean_abs)
 {
     gnp_q12_t qf[STATES] = {0};
@@ -39,11 +40,14 @@ static double run_chain(gnp_p15_t alpha, gnp_p15_t gamma, int n, unsigned seed, 
         }
         qf[s] = gnp_sarsa_update(qf[s], rew, qf[s_next], alpha, gamma);
         qd[s] = ref_update(qd[s], rew / 4096.0, qd[s_next], a, g);
+        {
+            /* the error of the value just updated, at every step of the run */
+            double e = fabs(qf[s] / 4096.0 - qd[s]);
+            worst = e > worst ? e : worst;
+        }
         s = s_next;
     }
     for (k = 0; k < STATES; k++) {
-        double e = fabs(qf[k] / 4096.0 - qd[k]);
-        worst = e > worst ? e : worst;
         sum += fabs(qd[k]);
     }
     *mean_abs = sum / STATES;

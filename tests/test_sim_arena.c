@@ -71,6 +71,7 @@ static const bad_case_t bad_cases[] = {
     {"dup_name.arena", 4, "name given twice"},
     {"nul_byte.arena", 3, "NUL byte"},
     {"trailing_field.arena", 1, "unsupported format"},
+    {"too_wide.arena", 4, "the walls span 20000 x 500 mm; at most 10000 mm each way"},
 };
 
 static void test_bad_files_name_their_line(void **state)

@@ -21,14 +21,10 @@
 #include "gnp_genome_select.h"
 #include "gnp_port.h"
 
-#ifndef GNP_ROBOT_EPSILON
-#define GNP_ROBOT_EPSILON GNP_P15_RATIO(1, 100)
-#endif
-#ifndef GNP_ROBOT_ALPHA
-#define GNP_ROBOT_ALPHA GNP_P15_RATIO(10, 100)
-#endif
-#ifndef GNP_ROBOT_GAMMA
-#define GNP_ROBOT_GAMMA GNP_P15_RATIO(9, 10)
+/* The robot learns with the implementation phase's settings; a board build
+ * may define another initializer. */
+#ifndef GNP_ROBOT_LEARNING
+#define GNP_ROBOT_LEARNING GNP_LEARNING_IMPLEMENTATION
 #endif
 
 int main(void)
@@ -36,16 +32,11 @@ int main(void)
     /* Static, not on the stack: the agent is most of the RAM, and the
      * linker then accounts for it in .bss. */
     static gnp_control_t ctl;
-    gnp_learning_t learn;
+    const gnp_learning_t learn = GNP_ROBOT_LEARNING;
     uint16_t sensors[GNP_SENSORS];
     gnp_wheels_t wheels = {0, 0};
 
     gnp_port_init();
-    learn.epsilon = GNP_ROBOT_EPSILON;
-    learn.alpha = GNP_ROBOT_ALPHA;
-    learn.gamma = GNP_ROBOT_GAMMA;
-    learn.learning = true;
-    learn.fixed_stages = 0;
     if (gnp_control_boot(&ctl, &GNP_GENOME, &learn, gnp_port_seed()) != GNP_OK) {
         gnp_port_fault(&ctl.fault);
     }

@@ -32,18 +32,6 @@ const char *gnp_status_name(gnp_status_t status)
     return status_names[status];
 }
 
-/* ORDER NODE KIND */
-static const uint8_t node_delays[GNP_NODE_KINDS] = {
-    GNP_DELAY_START,
-    GNP_DELAY_JUDGMENT,
-    GNP_DELAY_PROCESSING,
-};
-
-uint8_t gnp_node_delay(gnp_node_kind_t kind)
-{
-    return (unsigned)kind < (unsigned)GNP_NODE_KINDS ? node_delays[kind] : 0u;
-}
-
 uint8_t gnp_node_branches(gnp_node_kind_t kind)
 {
     return kind == GNP_NODE_JUDGMENT ? (uint8_t)GNP_BRANCHES : (uint8_t)1;

@@ -53,6 +53,7 @@ typedef struct {
     gnp_learning_t learn;
     char case_name[IO_GENOME_CASE_MAX];
     char method[8];
+    unsigned steps;
 } eval_genome_t;
 
 static void usage(FILE *out)
@@ -69,10 +70,12 @@ static void usage(FILE *out)
             "  -a, --arena FILE     arena (default host_sim/arenas/implementation.arena)\n"
             "  -r, --reps N         repetitions per start position (default 30: with 10\n"
             "                       starts, the paper's 300 simulations per individual)\n"
-            "  -n, --steps N        steps per simulation (default 3000)\n"
-            "      --epsilon X      exploration (default 0.01)\n"
-            "      --alpha X        learning rate (default 0.10)\n"
-            "      --gamma X        discount rate (default 0.9)\n"
+            "  -n, --steps N        steps per simulation\n"
+            "      --epsilon X      exploration\n"
+            "      --alpha X        learning rate\n"
+            "      --gamma X        discount rate\n"
+            "                       (defaults: the genome's [implementation] settings,\n"
+            "                       else Table 2: 3000 steps, eps 0.01, alpha 0.10, gamma 0.9)\n"
             "      --noise SIGMA    Gaussian sensor noise (default 50, as in training)\n"
             "      --method M       tsrl, rl (single stage) or gnp (no learning); default:\n"
             "                       the genome's training method, else tsrl\n"
@@ -116,11 +119,6 @@ static int parse_prob(const char *flag, const char *s, double *out)
     return 0;
 }
 
-static gnp_p15_t to_p15(double x)
-{
-    return (gnp_p15_t)lround(x * GNP_P15_ONE);
-}
-
 /* The training method recorded in a genome's config ({"learning":
  * {"method": ...}}), or "" when there is none. */
 static const char *genome_method(const io_genome_meta_t *meta)
@@ -128,6 +126,15 @@ static const char *genome_method(const io_genome_meta_t *meta)
     const cJSON *learning = cJSON_GetObjectItemCaseSensitive(meta->config, "learning");
     const cJSON *method = cJSON_GetObjectItemCaseSensitive(learning, "method");
     return cJSON_IsString(method) ? method->valuestring : "";
+}
+
+/* A number of the genome's config.implementation (the trainer records the
+ * implementation phase's settings there), or fallback. */
+static double genome_impl(const io_genome_meta_t *meta, const char *key, double fallback)
+{
+    const cJSON *impl = cJSON_GetObjectItemCaseSensitive(meta->config, "implementation");
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(impl, key);
+    return cJSON_IsNumber(v) ? v->valuedouble : fallback;
 }
 
 static uint64_t run_seed(uint64_t base, unsigned genome, unsigned start, unsigned rep)
@@ -158,10 +165,10 @@ static int parse_args(int argc, char **argv, eval_opts_t *o, int *first_genome)
     o->case_name = NULL;
     o->method = NULL;
     o->reps = 30;
-    o->steps = 3000;
-    o->epsilon = 0.01;
-    o->alpha = 0.10;
-    o->gamma = 0.9;
+    o->steps = 0;     /* 0: the genome's config.implementation.steps, else 3000 */
+    o->epsilon = NAN; /* NaN: the genome's config.implementation, else Table 2 */
+    o->alpha = NAN;
+    o->gamma = NAN;
     o->noise = 50.0;
     o->seed = 1;
     o->threads = 0;
@@ -262,11 +269,21 @@ static int load_genomes(const eval_opts_t *o, char **paths, unsigned n, eval_gen
         snprintf(g[k].case_name, sizeof g[k].case_name, "%s",
                  o->case_name != NULL ? o->case_name
                                       : (g[k].meta.case_name[0] != '\0' ? g[k].meta.case_name : "?"));
-        g[k].learn.epsilon = to_p15(o->epsilon);
-        g[k].learn.alpha = to_p15(o->alpha);
-        g[k].learn.gamma = to_p15(o->gamma);
-        g[k].learn.learning = learning;
-        g[k].learn.fixed_stages = fixed;
+        {
+            const gnp_learning_t table2 = GNP_LEARNING_IMPLEMENTATION;
+            double eps = isnan(o->epsilon) ? genome_impl(&g[k].meta, "epsilon", table2.epsilon / 32768.0)
+                                           : o->epsilon;
+            double alpha = isnan(o->alpha) ? genome_impl(&g[k].meta, "alpha", table2.alpha / 32768.0)
+                                           : o->alpha;
+            double steps = genome_impl(&g[k].meta, "steps", 3000.0);
+            g[k].learn.epsilon = sim_p15_from_real(eps);
+            g[k].learn.alpha = sim_p15_from_real(alpha);
+            g[k].learn.gamma = isnan(o->gamma) ? table2.gamma : sim_p15_from_real(o->gamma);
+            g[k].learn.learning = learning;
+            g[k].learn.fixed_stages = fixed;
+            g[k].steps = o->steps != 0 ? o->steps
+                         : (steps >= 1.0 && steps <= 10000000.0 ? (unsigned)steps : 3000u);
+        }
     }
     return 0;
 }
@@ -282,32 +299,34 @@ static void count_visit(void *ctx, uint8_t node, uint8_t sub, uint8_t branch, ui
     v->count[node][sub][branch][conn]++;
 }
 
-/* Replays a recorded episode into a fresh agent with an observer: the
- * trace holds exactly what the agent was given, so the replay takes exactly
- * the same path (sim_episode.h) and the simulation need not run twice. */
-static void replay_visits(const eval_genome_t *g, uint64_t seed, const sim_trace_row_t *trace,
-                          unsigned steps, eval_visits_t *visits)
+/* Writes what f accumulated (an open_memstream) to path atomically: a
+ * failed run never leaves a half-written table behind. */
+static int finish_table(FILE *f, char **text, size_t *len, const char *path)
 {
-    gnp_agent_t agent;
-    unsigned t;
-    if (gnp_agent_init(&agent, &g->genome, &g->learn, sim_episode_agent_seed(seed), NULL) != GNP_OK) {
-        return; /* cannot happen: the same genome already ran */
+    char err[1024];
+    int bad = ferror(f);
+    if (fclose(f) != 0 || bad) {
+        fprintf(stderr, "gnp eval: %s: out of memory formatting the table\n", path);
+        return -1;
     }
-    gnp_agent_observe(&agent, count_visit, visits);
-    for (t = 0; t < steps; t++) {
-        gnp_agent_step(&agent, trace[t].sensors, trace[t].reward_in_q12);
+    if (io_file_write_atomic(path, *text, *len, err, sizeof err) != 0) {
+        fprintf(stderr, "gnp eval: %s\n", err);
+        return -1;
     }
+    return 0;
 }
 
+/* visits[k * n_starts + s]: genome k from start s, repetition 0. */
 static int write_visits(const eval_opts_t *o, const eval_genome_t *g, unsigned n_genomes,
-                        const eval_visits_t *visits)
+                        unsigned n_starts, const eval_visits_t *visits)
 {
-    FILE *f;
-    char tmp[4096];
-    unsigned k, i, ip, q, r;
-    if (snprintf(tmp, sizeof tmp, "%s.tmp", o->visits_path) >= (int)sizeof tmp ||
-        (f = fopen(tmp, "w")) == NULL) {
-        fprintf(stderr, "gnp eval: %s: cannot write: %s\n", o->visits_path, strerror(errno));
+    char *text = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&text, &len);
+    unsigned k, s, i, ip, q, r;
+    int rc;
+    if (f == NULL) {
+        fprintf(stderr, "gnp eval: out of memory\n");
         return -1;
     }
     fprintf(f, "run,genome,node,sub,branch,conn,count\n");
@@ -316,7 +335,10 @@ static int write_visits(const eval_opts_t *o, const eval_genome_t *g, unsigned n
             for (ip = 0; ip < GNP_SUBNODES; ip++) {
                 for (q = 0; q < GNP_BRANCHES; q++) {
                     for (r = 0; r < GNP_CONNECTIONS; r++) {
-                        uint64_t c = visits[k].count[i][ip][q][r];
+                        uint64_t c = 0;
+                        for (s = 0; s < n_starts; s++) {
+                            c += visits[(size_t)k * n_starts + s].count[i][ip][q][r];
+                        }
                         if (c != 0) {
                             fprintf(f, "%u,%s,%u,%u,%u,%u,%llu\n", k + 1, g[k].path, i, ip, q, r,
                                     (unsigned long long)c);
@@ -326,12 +348,9 @@ static int write_visits(const eval_opts_t *o, const eval_genome_t *g, unsigned n
             }
         }
     }
-    if (fclose(f) != 0 || rename(tmp, o->visits_path) != 0) {
-        fprintf(stderr, "gnp eval: %s: cannot write: %s\n", o->visits_path, strerror(errno));
-        remove(tmp);
-        return -1;
-    }
-    return 0;
+    rc = finish_table(f, &text, &len, o->visits_path);
+    free(text);
+    return rc;
 }
 
 static double now_s(void)
@@ -341,6 +360,53 @@ static double now_s(void)
     return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
+/* Why the simulator refused an episode, in words. */
+static void explain_rejection(const eval_genome_t *g, const sim_job_t *job, const char *start)
+{
+    char why[512];
+    switch (job->status) {
+    case SIM_EPISODE_BAD_START:
+        fprintf(stderr, "gnp eval: %s: start %s puts the robot over a wall or outside the arena\n",
+                g->path, start);
+        break;
+    case SIM_EPISODE_BAD_GENOME:
+        io_genome_fault_text(&g->genome, &job->fault, why, sizeof why);
+        fprintf(stderr, "gnp eval: %s: rejected by the core: %s\n", g->path, why);
+        break;
+    default:
+        fprintf(stderr, "gnp eval: %s from start %s: the episode could not run\n", g->path, start);
+        break;
+    }
+}
+
+static int write_rows(const eval_opts_t *o, const eval_genome_t *genomes, unsigned n_genomes,
+                      const sim_arena_t *arena, const sim_job_t *jobs)
+{
+    char *text = NULL;
+    size_t len = 0, j = 0;
+    FILE *f = open_memstream(&text, &len);
+    unsigned k, s, r;
+    int rc;
+    if (f == NULL) {
+        fprintf(stderr, "gnp eval: out of memory\n");
+        return -1;
+    }
+    fprintf(f, "case,run,genome,method,start,rep,seed,steps,avg_reward,contact_steps\n");
+    for (k = 0; k < n_genomes; k++) {
+        for (s = 0; s < arena->n_starts; s++) {
+            for (r = 0; r < o->reps; r++, j++) {
+                fprintf(f, "%s,%u,%s,%s,%s,%u,%llu,%u,%.17g,%u\n", genomes[k].case_name, k + 1,
+                        genomes[k].path, genomes[k].method, arena->start[s].name, r,
+                        (unsigned long long)jobs[j].episode.seed, jobs[j].result.steps,
+                        jobs[j].result.fitness, jobs[j].result.contact_steps);
+            }
+        }
+    }
+    rc = finish_table(f, &text, &len, o->out_path);
+    free(text);
+    return rc;
+}
+
 int cmd_eval(int argc, char **argv)
 {
     eval_opts_t o;
@@ -348,13 +414,12 @@ int cmd_eval(int argc, char **argv)
     eval_visits_t *visits = NULL;
     sim_arena_t *arena = NULL;
     sim_job_t *jobs = NULL;
-    sim_trace_row_t *traces = NULL;
     sim_pool_t *pool = NULL;
-    char err[1024], tmp[4096];
+    char err[1024];
     int first, rc, status = CLI_FAILED;
-    unsigned n_genomes, n_starts, k, s, r;
+    unsigned n_genomes = 0, n_starts, k, s, r;
     size_t n_jobs, j, done, chunk;
-    FILE *out = NULL;
+    uint64_t total_steps = 0;
     double t0;
     bool progress = isatty(STDERR_FILENO) != 0;
 
@@ -381,18 +446,12 @@ int cmd_eval(int argc, char **argv)
     n_starts = arena->n_starts;
     n_jobs = (size_t)n_genomes * n_starts * o.reps;
     jobs = calloc(n_jobs, sizeof *jobs);
-    if (jobs == NULL) {
-        fprintf(stderr, "gnp eval: out of memory for %zu jobs\n", n_jobs);
+    /* One visit table per (genome, start), filled by repetition 0's agent:
+     * each job writes only its own table, so threads never share one. */
+    visits = o.visits_path != NULL ? calloc((size_t)n_genomes * n_starts, sizeof *visits) : NULL;
+    if (jobs == NULL || (o.visits_path != NULL && visits == NULL)) {
+        fprintf(stderr, "gnp eval: out of memory for %zu simulations\n", n_jobs);
         goto done;
-    }
-    if (o.visits_path != NULL) {
-        /* One trace per (genome, start) for repetition 0. */
-        traces = malloc((size_t)n_genomes * n_starts * o.steps * sizeof *traces);
-        visits = calloc(n_genomes, sizeof *visits);
-        if (traces == NULL || visits == NULL) {
-            fprintf(stderr, "gnp eval: out of memory for the visit traces\n");
-            goto done;
-        }
     }
     j = 0;
     for (k = 0; k < n_genomes; k++) {
@@ -403,12 +462,14 @@ int cmd_eval(int argc, char **argv)
                 ep->genome = &genomes[k].genome;
                 ep->learn = genomes[k].learn;
                 ep->start = arena->start[s].pose;
-                ep->steps = o.steps;
+                ep->steps = genomes[k].steps;
                 ep->noise_sigma = o.noise;
                 ep->seed = run_seed(o.seed, k + 1, s, r);
-                if (traces != NULL && r == 0) {
-                    jobs[j].trace = traces + ((size_t)k * n_starts + s) * o.steps;
+                if (visits != NULL && r == 0) {
+                    ep->observer = count_visit;
+                    ep->observer_ctx = &visits[(size_t)k * n_starts + s];
                 }
+                total_steps += ep->steps;
             }
         }
     }
@@ -434,63 +495,28 @@ int cmd_eval(int argc, char **argv)
     }
     for (j = 0; j < n_jobs; j++) {
         if (jobs[j].status != SIM_EPISODE_OK) {
-            unsigned gk = (unsigned)(j / ((size_t)n_starts * o.reps));
-            unsigned sk = (unsigned)(j / o.reps % n_starts);
-            fprintf(stderr, "gnp eval: %s from start %s: the episode was rejected (status %d)\n",
-                    genomes[gk].path, arena->start[sk].name, (int)jobs[j].status);
+            k = (unsigned)(j / ((size_t)n_starts * o.reps));
+            explain_rejection(&genomes[k], &jobs[j], arena->start[j / o.reps % n_starts].name);
             status = CLI_BAD_INPUT;
             goto done;
         }
     }
-
-    /* Write the rows to a temporary file, then rename: a failed run never
-     * leaves a half-written table behind. */
-    if (snprintf(tmp, sizeof tmp, "%s.tmp", o.out_path) >= (int)sizeof tmp ||
-        (out = fopen(tmp, "w")) == NULL) {
-        fprintf(stderr, "gnp eval: %s: cannot write: %s\n", o.out_path, strerror(errno));
+    /* The visits first: a run killed between the two files then leaves no
+     * table without its visits (make reproduce looks for both). */
+    if (visits != NULL && write_visits(&o, genomes, n_genomes, n_starts, visits) != 0) {
         goto done;
     }
-    fprintf(out, "case,run,genome,method,start,rep,seed,steps,avg_reward,contact_steps\n");
-    j = 0;
-    for (k = 0; k < n_genomes; k++) {
-        for (s = 0; s < n_starts; s++) {
-            for (r = 0; r < o.reps; r++, j++) {
-                fprintf(out, "%s,%u,%s,%s,%s,%u,%llu,%u,%.17g,%u\n", genomes[k].case_name, k + 1,
-                        genomes[k].path, genomes[k].method, arena->start[s].name, r,
-                        (unsigned long long)jobs[j].episode.seed, jobs[j].result.steps,
-                        jobs[j].result.fitness, jobs[j].result.contact_steps);
-            }
-        }
-    }
-    if (fclose(out) != 0 || rename(tmp, o.out_path) != 0) {
-        out = NULL;
-        fprintf(stderr, "gnp eval: %s: cannot write: %s\n", o.out_path, strerror(errno));
-        remove(tmp);
+    if (write_rows(&o, genomes, n_genomes, arena, jobs) != 0) {
         goto done;
-    }
-    out = NULL;
-    if (visits != NULL) {
-        for (k = 0; k < n_genomes; k++) {
-            for (s = 0; s < n_starts; s++) {
-                replay_visits(&genomes[k], run_seed(o.seed, k + 1, s, 0),
-                              traces + ((size_t)k * n_starts + s) * o.steps, o.steps, &visits[k]);
-            }
-        }
-        if (write_visits(&o, genomes, n_genomes, visits) != 0) {
-            goto done;
-        }
     }
     {
         double dt = now_s() - t0;
-        fprintf(stderr, "gnp eval: %zu simulations of %u steps in %.1f s (%.0f robot-steps/s) -> %s\n",
-                n_jobs, o.steps, dt, (double)n_jobs * o.steps / (dt > 0 ? dt : 1e-9), o.out_path);
+        fprintf(stderr, "gnp eval: %zu simulations, %llu robot steps in %.1f s (%.0f robot-steps/s) -> %s\n",
+                n_jobs, (unsigned long long)total_steps, dt, (double)total_steps / (dt > 0 ? dt : 1e-9),
+                o.out_path);
     }
     status = CLI_OK;
 done:
-    if (out != NULL) {
-        fclose(out);
-        remove(tmp);
-    }
     if (pool != NULL) {
         sim_pool_destroy(pool);
     }
@@ -501,7 +527,6 @@ done:
     }
     free(genomes);
     free(visits);
-    free(traces);
     free(jobs);
     free(arena);
     return status;

@@ -68,17 +68,12 @@ static int parse_u64(const char *text, uint64_t max, uint64_t *out)
     char *end;
     unsigned long long v;
     errno = 0;
-    v = strtoull(text, &end, 0);
+    v = strtoull(text, &end, 10);
     if (errno != 0 || end == text || *end != '\0' || text[0] == '-' || v > max) {
         return -1;
     }
     *out = (uint64_t)v;
     return 0;
-}
-
-static gnp_p15_t p15(double v)
-{
-    return (gnp_p15_t)floor(v * GNP_P15_ONE + 0.5);
 }
 
 static int write_csv(const char *path, const char *genome_path, const char *arena_path,
@@ -261,13 +256,13 @@ int cmd_run(int argc, char **argv)
         ep.learn.alpha = GNP_P15_RATIO(70, 100);
     }
     if (eps >= 0) {
-        ep.learn.epsilon = p15(eps);
+        ep.learn.epsilon = sim_p15_from_real(eps);
     }
     if (alpha >= 0) {
-        ep.learn.alpha = p15(alpha);
+        ep.learn.alpha = sim_p15_from_real(alpha);
     }
     if (gamma >= 0) {
-        ep.learn.gamma = p15(gamma);
+        ep.learn.gamma = sim_p15_from_real(gamma);
     }
     ep.learn.learning = learning != 0 && method_learns;
     ep.learn.fixed_stages = fixed_stages;

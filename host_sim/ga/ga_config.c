@@ -1,6 +1,7 @@
 /* ga_config.c - the settings table and what walks it (see ga_config.h). */
 #include "ga/ga_config.h"
 #include "io/io_file.h"
+#include "sim/sim_episode.h"
 
 #include <errno.h>
 #include <inttypes.h>
@@ -478,25 +479,13 @@ int ga_config_check(const ga_config_t *cfg, char *err, size_t err_len)
     return 0;
 }
 
-gnp_p15_t ga_p15_from_real(double x)
-{
-    double r = floor(x * (double)GNP_P15_ONE + 0.5);
-    if (r < 0) {
-        r = 0;
-    }
-    if (r > GNP_P15_ONE) {
-        r = GNP_P15_ONE;
-    }
-    return (gnp_p15_t)r;
-}
-
 gnp_learning_t ga_config_learning(const ga_config_t *cfg)
 {
     gnp_learning_t l;
     memset(&l, 0, sizeof l);
-    l.epsilon = ga_p15_from_real(cfg->epsilon);
-    l.alpha = ga_p15_from_real(cfg->alpha);
-    l.gamma = ga_p15_from_real(cfg->gamma);
+    l.epsilon = sim_p15_from_real(cfg->epsilon);
+    l.alpha = sim_p15_from_real(cfg->alpha);
+    l.gamma = sim_p15_from_real(cfg->gamma);
     switch (cfg->method) {
     case GA_METHOD_TSRL:
         l.learning = true;

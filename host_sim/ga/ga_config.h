@@ -138,9 +138,6 @@ ga_counts_t ga_config_counts(const ga_config_t *cfg);
  * integers: p15 = round(x * 32768), the same rounding as GNP_P15_RATIO. */
 gnp_learning_t ga_config_learning(const ga_config_t *cfg);
 
-/* Real -> gnp_p15_t, rounded to nearest (0 <= x <= 1). */
-gnp_p15_t ga_p15_from_real(double x);
-
 /* Total nodes including the start node. */
 static inline uint32_t ga_config_nodes(const ga_config_t *cfg)
 {

@@ -386,6 +386,12 @@ static int check_arena(sim_arena_t *a, const ctx_t *c, uint32_t last_line)
         a->min_y = fmin(a->min_y, fmin(s->ay, s->by));
         a->max_y = fmax(a->max_y, fmax(s->ay, s->by));
     }
+    /* The simulator's collision grid covers the bounding box: a bounded
+     * extent keeps a world's set-up small (a 1 km arena would need gigabytes). */
+    if (a->max_x - a->min_x > SIM_ARENA_EXTENT_MAX_MM || a->max_y - a->min_y > SIM_ARENA_EXTENT_MAX_MM) {
+        return fail(c, last_line, "end of file: the walls span %g x %g mm; at most %g mm each way",
+                    a->max_x - a->min_x, a->max_y - a->min_y, SIM_ARENA_EXTENT_MAX_MM);
+    }
     return 0;
 }
 

@@ -16,7 +16,8 @@
  * Walls are zero-thickness segments, solid from both sides.  The loader is
  * strict: anything else fails with "file:line: what is wrong" and leaves
  * the arena empty, never half-loaded.  Checked: the version, keywords, the
- * count and syntax of numbers (finite, |v| <= 1e6), segments of at least
+ * count and syntax of numbers (finite, |v| <= 1e6), an extent of at most
+ * 10 m each way, segments of at least
  * 1 mm, no two segments crossing, capacities, names (unique starts), and
  * that every start puts the whole robot inside the boundary, outside every
  * obstacle and clear of every wall.
@@ -40,6 +41,9 @@
 #define SIM_ARENA_LINE_MAX 8192 /* bytes per line */
 #define SIM_ARENA_COORD_MAX 1.0e6 /* mm */
 #define SIM_ARENA_MIN_SEGMENT_MM 1.0
+/* Width and height of the walls' bounding box at most (10 m: a Khepera
+ * arena is about 1 m; the world's grid grows with the area). */
+#define SIM_ARENA_EXTENT_MAX_MM 10000.0
 
 typedef struct {
     double ax, ay, bx, by; /* mm */

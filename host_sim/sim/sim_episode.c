@@ -1,6 +1,7 @@
 /* sim_episode.c - see sim_episode.h. */
 #include "sim/sim_episode.h"
 
+#include <math.h>
 #include <string.h>
 
 #include "gnp/gnp_reward.h"
@@ -9,14 +10,18 @@
 sim_episode_t sim_episode_default(void)
 {
     sim_episode_t ep;
+    const gnp_learning_t implementation = GNP_LEARNING_IMPLEMENTATION; /* = case A */
     memset(&ep, 0, sizeof ep);
-    ep.learn.epsilon = GNP_P15_RATIO(1, 100);
-    ep.learn.alpha = GNP_P15_RATIO(10, 100);
-    ep.learn.gamma = GNP_P15_RATIO(90, 100);
-    ep.learn.learning = true;
+    ep.learn = implementation;
     ep.steps = 1000;
     ep.noise_sigma = 50.0;
     return ep;
+}
+
+gnp_p15_t sim_p15_from_real(double x)
+{
+    double r = floor(x * (double)GNP_P15_ONE + 0.5);
+    return (gnp_p15_t)(r < 0.0 ? 0.0 : r > (double)GNP_P15_ONE ? (double)GNP_P15_ONE : r);
 }
 
 uint32_t sim_episode_agent_seed(uint64_t seed)
@@ -59,6 +64,7 @@ sim_episode_status_t sim_episode_run(sim_world_t *world, const sim_episode_t *ep
     if (st != GNP_OK) {
         return SIM_EPISODE_BAD_GENOME;
     }
+    gnp_agent_observe(agent, ep->observer, ep->observer_ctx);
     if (sim_world_reset(world, ep->start) != 0) {
         return SIM_EPISODE_BAD_START;
     }

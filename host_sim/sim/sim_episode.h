@@ -40,7 +40,16 @@ typedef struct {
     uint32_t steps;     /* N */
     double noise_sigma; /* sensor noise, value units (paper: 50 in training) */
     uint64_t seed;
+    /* Optional: every node the agent executes is reported here
+     * (gnp_agent_observe), e.g. to count visits.  NULL by default.  With
+     * sim_batch, give each job its own ctx: jobs run on several threads. */
+    gnp_observer_fn observer;
+    void *observer_ctx;
 } sim_episode_t;
+
+/* A rate or probability in [0, 1] as the core's fixed point: round(x * 32768),
+ * clamped.  The one conversion every host setting goes through. */
+gnp_p15_t sim_p15_from_real(double x);
 
 /* The paper's training episode: 1000 steps, sigma 50, case A learning
  * (epsilon 0.01, alpha 0.10, gamma 0.9, learning on), genome and start to

@@ -60,6 +60,12 @@ typedef struct {
     uint8_t fixed_stages; /* GNP_FIX_* flags; 0 for GNP-TSRL */
 } gnp_learning_t;
 
+/* The paper's implementation-phase learning (Table 2): epsilon 0.01, alpha
+ * 0.10, gamma 0.9, learning on, both stages.  An initializer: what a deployed
+ * robot and the implementation phase run unless told otherwise. */
+#define GNP_LEARNING_IMPLEMENTATION \
+    { GNP_P15_RATIO(1, 100), GNP_P15_RATIO(1, 10), GNP_P15_RATIO(9, 10), true, 0u }
+
 /*
  * Optional observer of every node execution (host-side analysis: visit
  * counts, traces).  Called after the node's connection is chosen, with the

@@ -32,7 +32,7 @@
  * and generated headers carry it and consumers check it. */
 #define GNP_GENOME_FORMAT_VERSION 1
 
-/* Node kinds, the paper's NT_i.  ORDER NODE KIND: gnp_node_delay[] follows. */
+/* Node kinds, the paper's NT_i (their delays: GNP_DELAY_* in gnp_config.h). */
 typedef enum {
     GNP_NODE_START = 0,
     GNP_NODE_JUDGMENT = 1,
@@ -108,9 +108,6 @@ typedef struct {
 
 /* A short constant description of a status, e.g. "beta >= alpha". */
 const char *gnp_status_name(gnp_status_t status);
-
-/* Delay of a node kind in time units (gnp_config.h). */
-uint8_t gnp_node_delay(gnp_node_kind_t kind);
 
 /* Branches a sub node of this kind uses: 2 for judgment, 1 otherwise. */
 uint8_t gnp_node_branches(gnp_node_kind_t kind);
