@@ -185,16 +185,22 @@ gnp_status_t gnp_genome_validate(const gnp_genome_t *g, gnp_fault_t *fault)
     return GNP_OK;
 }
 
-/* ---- checksum: CRC-32, reflected polynomial 0xEDB88320, bitwise ------- */
+/* ---- checksum: CRC-32, reflected polynomial 0xEDB88320 --------------------
+ * Four bits at a time from a 16-entry table (64 bytes of flash): about four
+ * times faster than bit by bit, which the trainer feels (it checksums every
+ * offspring) and a robot's boot check too.  Entry n is the CRC register
+ * after shifting the nibble n through four steps of the bitwise loop. */
+static const uint32_t crc_nibble[16] = {
+    0x00000000u, 0x1DB71064u, 0x3B6E20C8u, 0x26D930ACu, 0x76DC4190u, 0x6B6B51F4u,
+    0x4DB26158u, 0x5005713Cu, 0xEDB88320u, 0xF00F9344u, 0xD6D6A3E8u, 0xCB61B38Cu,
+    0x9B64C2B0u, 0x86D3D2D4u, 0xA00AE278u, 0xBDBDF21Cu,
+};
 
 static uint32_t crc_byte(uint32_t crc, uint8_t byte)
 {
-    unsigned bit;
     crc ^= byte;
-    for (bit = 0; bit < 8u; bit++) {
-        crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
-    }
-    return crc;
+    crc = (crc >> 4) ^ crc_nibble[crc & 0xFu];
+    return (crc >> 4) ^ crc_nibble[crc & 0xFu];
 }
 
 static uint32_t crc_u16(uint32_t crc, uint16_t v)
