@@ -42,7 +42,7 @@ DEPFLAGS  = -MMD -MP
 
 FW_INC   := -Ifirmware/include
 FW_SRCS  := firmware/src/gnp_rng.c firmware/src/gnp_fuzzy.c firmware/src/gnp_reward.c \
-            firmware/src/gnp_sarsa.c firmware/src/gnp_genome.c firmware/src/gnp_agent.c
+            firmware/src/gnp_genome.c firmware/src/gnp_agent.c
 
 HOST_CFLAGS := $(STRICT) -O2 -g $(HOST_FP) $(FW_INC)
 TEST_CFLAGS := $(STRICT) -O1 -g $(HOST_FP) $(SAN) $(FW_INC)
