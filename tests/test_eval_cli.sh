@@ -1,0 +1,74 @@
+#!/bin/sh
+# gnp eval, the implementation phase: one row per (genome, start, repetition)
+# with the seed that reproduces it through gnp run; the same table on 1 and
+# 2 threads; visit counts that add up to the nodes the agents executed; the
+# [implementation] settings read from the genome; bad input exits 2 naming
+# the culprit and writes nothing.
+set -u
+B=${B:-build}
+GNP=$PWD/$B/gnp
+dir=$(mktemp -d "${TMPDIR:-/tmp}/gnp_eval_cli.XXXXXX")
+trap 'rm -rf "$dir"' EXIT
+fail() { echo "test_eval_cli: $*" >&2; exit 1; }
+WF=genomes/wall_follower.json
+IMPL=host_sim/arenas/implementation.arena
+
+"$GNP" eval -o "$dir/e1.csv" --visits "$dir/v1.csv" -r 2 -n 300 -j 1 --case W $WF $WF 2>"$dir/err" ||
+    { cat "$dir/err"; fail "gnp eval failed"; }
+starts=$(grep -c '^start ' $IMPL)
+rows=$(($(wc -l <"$dir/e1.csv") - 1))
+[ "$rows" -eq $((2 * starts * 2)) ] || fail "$rows rows, expected 2 genomes x $starts starts x 2 reps"
+head -1 "$dir/e1.csv" | grep -qx 'case,run,genome,method,start,rep,seed,steps,avg_reward,contact_steps' ||
+    fail "unexpected header: $(head -1 "$dir/e1.csv")"
+awk -F, 'NR > 1 && ($1 != "W" || $8 != 300 || $9 < -1 || $9 > 1) { bad = 1 } END { exit bad }' \
+    "$dir/e1.csv" || fail "a row has the wrong case, steps or an average reward outside [-1, 1]"
+# The same genome as runs 1 and 2 gets other seeds, so other numbers.
+[ "$(awk -F, '$2 == 1 {print $7}' "$dir/e1.csv" | head -1)" != \
+  "$(awk -F, '$2 == 2 {print $7}' "$dir/e1.csv" | head -1)" ] || fail "runs 1 and 2 share a seed"
+
+# Any row reruns through gnp run with its own seed: same average reward.
+row=$(awk -F, 'NR == 8' "$dir/e1.csv")
+start=$(echo "$row" | cut -d, -f5)
+seed=$(echo "$row" | cut -d, -f7)
+avg=$(echo "$row" | cut -d, -f9)
+"$GNP" run -g $WF -a $IMPL --start "$start" -n 300 --seed "$seed" -o "$dir/one.csv" >/dev/null ||
+    fail "gnp run of row 8 failed"
+again=$(sed -n 's/^# fitness: //p' "$dir/one.csv")
+awk "BEGIN { d = $avg - $again; exit !(d < 1e-9 && d > -1e-9) }" ||
+    fail "row 8 (start $start, seed $seed): gnp eval $avg, gnp run $again"
+
+# Thread count does not matter.
+"$GNP" eval -o "$dir/e2.csv" --visits "$dir/v2.csv" -r 2 -n 300 -j 2 --case W $WF $WF 2>/dev/null ||
+    fail "gnp eval on 2 threads failed"
+cmp -s "$dir/e1.csv" "$dir/e2.csv" || fail "1 and 2 threads give different tables"
+cmp -s "$dir/v1.csv" "$dir/v2.csv" || fail "1 and 2 threads give different visit counts"
+
+# Visits: every count positive, and each start's repetition 0 executed at
+# least one node per step (300 steps x starts x 2 genomes).
+total=$(awk -F, 'NR > 1 { if ($7 <= 0) bad = 1; s += $7 } END { print bad ? -1 : s }' "$dir/v1.csv")
+[ "$total" -ge $((300 * starts * 2)) ] || fail "visit counts add up to $total"
+
+# The genome's [implementation] steps are the default (the wall follower
+# records none: Table 2's 3000), and a flag overrides.
+"$GNP" eval -o "$dir/e3.csv" -r 1 $WF 2>/dev/null || fail "gnp eval with defaults failed"
+awk -F, 'NR > 1 && $8 != 3000 { bad = 1 } END { exit bad }' "$dir/e3.csv" || fail "default steps are not 3000"
+
+# Bad input: exit 2, a message naming it, no output written.
+check_bad() { # expected-text args...
+    want=$1
+    shift
+    rm -f "$dir/bad.csv"
+    "$GNP" eval "$@" 2>"$dir/err" >/dev/null
+    rc=$?
+    [ $rc -eq 2 ] || fail "'$*' exited $rc, expected 2"
+    grep -qF -- "$want" "$dir/err" || fail "'$*' said '$(cat "$dir/err")', expected '$want'"
+    [ ! -e "$dir/bad.csv" ] || fail "'$*' wrote its output anyway"
+}
+check_bad "--out FILE is required" $WF
+check_bad "no genome files given" -o "$dir/bad.csv"
+check_bad "--reps: must be at least 1" -o "$dir/bad.csv" -r 0 $WF
+check_bad "--method: expected tsrl, rl or gnp" -o "$dir/bad.csv" --method xx $WF
+check_bad "--epsilon: expected a number in [0, 1]" -o "$dir/bad.csv" --epsilon 2 $WF
+check_bad "tests/data/genomes/bad_beta_ge_alpha.json" -o "$dir/bad.csv" tests/data/genomes/bad_beta_ge_alpha.json
+check_bad "nope.arena" -o "$dir/bad.csv" -a "$dir/nope.arena" $WF
+echo "test_eval_cli: ok"
