@@ -616,7 +616,7 @@ firmware-bench: deps $(GNP) $(BENCH_IMAGES) $(FW_SRCS:%.c=$(B)/rv32/%.o) $(B)/rv
 
 # ---- experiments: implementation phase and reproduce (issue 5) ---------------------
 
-HOST_SRCS += host_sim/cli/cmd_eval.c host_sim/cli/cli_method.c
+HOST_SRCS += host_sim/cli/cmd_eval.c
 # The analysis on a small fixed results directory (tests/data/results_small),
 # and gnp eval end to end.
 TEST_SCRIPTS += tests/test_analysis.sh tests/test_eval_cli.sh

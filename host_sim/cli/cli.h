@@ -13,8 +13,6 @@
 #ifndef GNP_CLI_H
 #define GNP_CLI_H
 
-#include <stdbool.h>
-#include <stdint.h>
 
 #define CLI_OK 0
 #define CLI_FAILED 1
@@ -27,17 +25,6 @@ typedef struct {
     cli_command_fn run;
     const char *summary; /* one line for `gnp --help` */
 } cli_command_t;
-
-/*
- * Learning methods by name (cli_method.c), as the trainer's
- * learning.method setting spells them:
- *   tsrl  GNP-TSRL: both stages choose and learn
- *   rl    single-stage GNP-RL: sub nodes learn, connection 0 (GNP_FIX_CONNECTION)
- *   gnp   plain GNP: sub node 0, connection 0, no learning
- * Returns 0, or -1 for an unknown name (outputs untouched).
- */
-int cli_method_parse(const char *name, uint8_t *fixed_stages, bool *learning);
-#define CLI_METHODS "tsrl, rl or gnp"
 
 /* Subcommands (each defined in cmd_<name>.c). */
 int cmd_version(int argc, char **argv);

@@ -156,8 +156,7 @@ static int parse_args(int argc, char **argv, eval_opts_t *o, int *first_genome)
         {NULL, 0, NULL, 0}};
     unsigned long long v;
     int c;
-    uint8_t fixed;
-    bool learning;
+    gnp_learning_t probe;
 
     o->arena_path = "host_sim/arenas/implementation.arena";
     o->out_path = NULL;
@@ -214,8 +213,8 @@ static int parse_args(int argc, char **argv, eval_opts_t *o, int *first_genome)
             break;
         }
         case OPT_METHOD:
-            if (cli_method_parse(optarg, &fixed, &learning) != 0) {
-                fprintf(stderr, "gnp eval: --method: expected " CLI_METHODS ", got '%s'\n", optarg);
+            if (sim_learning_method(optarg, &probe) != 0) {
+                fprintf(stderr, "gnp eval: --method: expected " SIM_METHODS ", got '%s'\n", optarg);
                 return CLI_BAD_INPUT;
             }
             o->method = optarg;
@@ -248,8 +247,6 @@ static int load_genomes(const eval_opts_t *o, char **paths, unsigned n, eval_gen
     unsigned k;
     for (k = 0; k < n; k++) {
         const char *method;
-        uint8_t fixed;
-        bool learning;
         g[k].path = paths[k];
         io_genome_meta_init(&g[k].meta);
         if (io_genome_load(paths[k], &g[k].genome, &g[k].meta, err, sizeof err) != 0) {
@@ -260,7 +257,7 @@ static int load_genomes(const eval_opts_t *o, char **paths, unsigned n, eval_gen
         if (*method == '\0') {
             method = "tsrl";
         }
-        if (cli_method_parse(method, &fixed, &learning) != 0) {
+        if (sim_learning_method(method, &g[k].learn) != 0) {
             fprintf(stderr, "gnp eval: %s: config.learning.method: unknown method '%s'\n", paths[k],
                     method);
             return -1;
@@ -279,8 +276,6 @@ static int load_genomes(const eval_opts_t *o, char **paths, unsigned n, eval_gen
             g[k].learn.epsilon = sim_p15_from_real(eps);
             g[k].learn.alpha = sim_p15_from_real(alpha);
             g[k].learn.gamma = isnan(o->gamma) ? table2.gamma : sim_p15_from_real(o->gamma);
-            g[k].learn.learning = learning;
-            g[k].learn.fixed_stages = fixed;
             g[k].steps = o->steps != 0 ? o->steps
                          : (steps >= 1.0 && steps <= 10000000.0 ? (unsigned)steps : 3000u);
         }

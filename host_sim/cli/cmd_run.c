@@ -144,8 +144,8 @@ int cmd_run(int argc, char **argv)
     uint64_t steps = 1000, seed = 1;
     char case_name = 'A';
     int learning = 1, c, rc;
-    uint8_t fixed_stages = 0;
-    bool method_learns = true;
+    const char *method = "tsrl";
+    gnp_learning_t method_learn;
     static sim_arena_t arena;
     static gnp_genome_t genome;
     io_genome_meta_t meta;
@@ -198,9 +198,10 @@ int cmd_run(int argc, char **argv)
             break;
         case OPT_NOLEARN: learning = 0; break;
         case OPT_METHOD:
-            if (cli_method_parse(optarg, &fixed_stages, &method_learns) != 0) {
-                return bad("--method", optarg, CLI_METHODS);
+            if (sim_learning_method(optarg, &method_learn) != 0) {
+                return bad("--method", optarg, SIM_METHODS);
             }
+            method = optarg;
             break;
         case 'h': usage(stdout); return CLI_OK;
         default:
@@ -264,8 +265,8 @@ int cmd_run(int argc, char **argv)
     if (gamma >= 0) {
         ep.learn.gamma = sim_p15_from_real(gamma);
     }
-    ep.learn.learning = learning != 0 && method_learns;
-    ep.learn.fixed_stages = fixed_stages;
+    (void)sim_learning_method(method, &ep.learn); /* checked when parsed */
+    ep.learn.learning = ep.learn.learning && learning != 0;
     ep.genome = &genome;
     ep.steps = (uint32_t)steps;
     ep.noise_sigma = sigma;

@@ -486,20 +486,8 @@ gnp_learning_t ga_config_learning(const ga_config_t *cfg)
     l.epsilon = sim_p15_from_real(cfg->epsilon);
     l.alpha = sim_p15_from_real(cfg->alpha);
     l.gamma = sim_p15_from_real(cfg->gamma);
-    switch (cfg->method) {
-    case GA_METHOD_TSRL:
-        l.learning = true;
-        l.fixed_stages = 0;
-        break;
-    case GA_METHOD_RL:
-        l.learning = true;
-        l.fixed_stages = GNP_FIX_CONNECTION;
-        break;
-    case GA_METHOD_GNP:
-        l.learning = false;
-        l.fixed_stages = GNP_FIX_SUBNODE | GNP_FIX_CONNECTION;
-        break;
-    }
+    /* method_names[] follows ga_method_t; the names' meaning is the sim's. */
+    (void)sim_learning_method(method_names[cfg->method], &l);
     return l;
 }
 

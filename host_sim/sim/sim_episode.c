@@ -18,6 +18,23 @@ sim_episode_t sim_episode_default(void)
     return ep;
 }
 
+int sim_learning_method(const char *name, gnp_learning_t *learn)
+{
+    if (strcmp(name, "tsrl") == 0) {
+        learn->learning = true;
+        learn->fixed_stages = 0;
+    } else if (strcmp(name, "rl") == 0) {
+        learn->learning = true;
+        learn->fixed_stages = GNP_FIX_CONNECTION;
+    } else if (strcmp(name, "gnp") == 0) {
+        learn->learning = false;
+        learn->fixed_stages = GNP_FIX_SUBNODE | GNP_FIX_CONNECTION;
+    } else {
+        return -1;
+    }
+    return 0;
+}
+
 gnp_p15_t sim_p15_from_real(double x)
 {
     double r = floor(x * (double)GNP_P15_ONE + 0.5);

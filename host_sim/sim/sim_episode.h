@@ -47,6 +47,17 @@ typedef struct {
     void *observer_ctx;
 } sim_episode_t;
 
+/*
+ * Learning methods by name, as settings and flags spell them:
+ *   tsrl  GNP-TSRL: both stages choose and learn
+ *   rl    single-stage GNP-RL: sub nodes learn, connection 0 (GNP_FIX_CONNECTION)
+ *   gnp   plain GNP: sub node 0, connection 0, no learning
+ * Sets learn->learning and learn->fixed_stages; returns 0, or -1 for an
+ * unknown name (learn untouched).
+ */
+int sim_learning_method(const char *name, gnp_learning_t *learn);
+#define SIM_METHODS "tsrl, rl or gnp"
+
 /* A rate or probability in [0, 1] as the core's fixed point: round(x * 32768),
  * clamped.  The one conversion every host setting goes through. */
 gnp_p15_t sim_p15_from_real(double x);
