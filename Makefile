@@ -418,7 +418,7 @@ train: deps
 
 # ---- the gnp program (host_sim/cli) -----------------------------------------------
 
-HOST_SRCS += host_sim/cli/gnp_main.c
+HOST_SRCS += host_sim/cli/gnp_main.c host_sim/cli/cli_args.c
 GNP := $(B)/gnp
 
 HOST_OBJS = $(HOST_SRCS:%.c=$(B)/host/%.o) $(HOST_CXX_SRCS:%.cpp=$(B)/host/%.o)

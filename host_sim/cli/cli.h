@@ -13,6 +13,8 @@
 #ifndef GNP_CLI_H
 #define GNP_CLI_H
 
+#include <stdint.h>
+
 
 #define CLI_OK 0
 #define CLI_FAILED 1
@@ -25,6 +27,15 @@ typedef struct {
     cli_command_fn run;
     const char *summary; /* one line for `gnp --help` */
 } cli_command_t;
+
+/*
+ * Flag values (cli_args.c): 0, or -1 when text is not one (the caller names
+ * the flag in its message and exits CLI_BAD_INPUT).
+ *   cli_parse_u64   decimal digits only (no sign, no base prefix), <= max
+ *   cli_parse_real  a finite number in [lo, hi]
+ */
+int cli_parse_u64(const char *text, uint64_t max, uint64_t *out);
+int cli_parse_real(const char *text, double lo, double hi, double *out);
 
 /* Subcommands (each defined in cmd_<name>.c). */
 int cmd_version(int argc, char **argv);

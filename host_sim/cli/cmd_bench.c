@@ -114,12 +114,11 @@ static int ir_sweep(const char *path)
 
 static int parse_count(const char *s, unsigned long max, unsigned long *out)
 {
-    char *end;
-    unsigned long v = strtoul(s, &end, 10);
-    if (*s == '\0' || *end != '\0' || *s == '-' || v > max) {
+    uint64_t v;
+    if (cli_parse_u64(s, max, &v) != 0) {
         return -1;
     }
-    *out = v;
+    *out = (unsigned long)v;
     return 0;
 }
 
@@ -150,7 +149,6 @@ int cmd_bench(int argc, char **argv)
     optind = 1;
     opterr = 0;
     while ((c = getopt_long(argc, argv, "a:g:e:n:t:s:h", opts, NULL)) != -1) {
-        char *end = NULL;
         switch (c) {
         case 'a': arena_path = optarg; break;
         case 'g': genome_path = optarg; break;
@@ -173,8 +171,7 @@ int cmd_bench(int argc, char **argv)
             }
             break;
         case 's':
-            sigma = strtod(optarg, &end);
-            if (*optarg == '\0' || *end != '\0' || !(sigma >= 0.0 && sigma <= 1023.0)) {
+            if (cli_parse_real(optarg, 0.0, 1023.0, &sigma) != 0) {
                 fprintf(stderr, "gnp bench: --sigma: '%s' is not a number in 0..1023\n", optarg);
                 return CLI_BAD_INPUT;
             }

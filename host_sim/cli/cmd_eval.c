@@ -12,7 +12,6 @@
  * written in its row, so `gnp run --seed` reproduces any one of them, and
  * the results do not depend on the thread count.
  */
-#include <errno.h>
 #include <getopt.h>
 #include <limits.h>
 #include <math.h>
@@ -91,15 +90,8 @@ static void usage(FILE *out)
 
 static int parse_uint(const char *flag, const char *s, unsigned long long max, unsigned long long *out)
 {
-    char *end;
-    unsigned long long v;
-    errno = 0;
-    if (*s == '-' || *s == '\0') {
-        fprintf(stderr, "gnp eval: %s: expected a non-negative integer, got '%s'\n", flag, s);
-        return -1;
-    }
-    v = strtoull(s, &end, 10);
-    if (errno != 0 || *end != '\0' || v > max) {
+    uint64_t v;
+    if (cli_parse_u64(s, max, &v) != 0) {
         fprintf(stderr, "gnp eval: %s: expected an integer 0..%llu, got '%s'\n", flag, max, s);
         return -1;
     }
@@ -109,13 +101,10 @@ static int parse_uint(const char *flag, const char *s, unsigned long long max, u
 
 static int parse_prob(const char *flag, const char *s, double *out)
 {
-    char *end;
-    double v = strtod(s, &end);
-    if (*s == '\0' || *end != '\0' || !(v >= 0.0 && v <= 1.0)) {
+    if (cli_parse_real(s, 0.0, 1.0, out) != 0) {
         fprintf(stderr, "gnp eval: %s: expected a number in [0, 1], got '%s'\n", flag, s);
         return -1;
     }
-    *out = v;
     return 0;
 }
 
@@ -203,15 +192,12 @@ static int parse_args(int argc, char **argv, eval_opts_t *o, int *first_genome)
         case OPT_EPS: if (parse_prob("--epsilon", optarg, &o->epsilon) != 0) return CLI_BAD_INPUT; break;
         case OPT_ALPHA: if (parse_prob("--alpha", optarg, &o->alpha) != 0) return CLI_BAD_INPUT; break;
         case OPT_GAMMA: if (parse_prob("--gamma", optarg, &o->gamma) != 0) return CLI_BAD_INPUT; break;
-        case OPT_NOISE: {
-            char *end;
-            o->noise = strtod(optarg, &end);
-            if (*optarg == '\0' || *end != '\0' || !(o->noise >= 0.0 && o->noise <= 1000.0)) {
+        case OPT_NOISE:
+            if (cli_parse_real(optarg, 0.0, 1000.0, &o->noise) != 0) {
                 fprintf(stderr, "gnp eval: --noise: expected a sigma in [0, 1000], got '%s'\n", optarg);
                 return CLI_BAD_INPUT;
             }
             break;
-        }
         case OPT_METHOD:
             if (sim_learning_method(optarg, &probe) != 0) {
                 fprintf(stderr, "gnp eval: --method: expected " SIM_METHODS ", got '%s'\n", optarg);

@@ -14,9 +14,7 @@
  * values above 1023 (which the core clamps) and rewards up to the Q3.12
  * limits, which a robot near a wall rarely produces.
  */
-#include <errno.h>
 #include <getopt.h>
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -61,11 +59,8 @@ static void synth_step(gnp_rng_t *rng, gnp_trace_step_t *s)
 
 static int parse_u32(const char *flag, const char *text, uint32_t *out)
 {
-    char *end;
-    unsigned long long v;
-    errno = 0;
-    v = strtoull(text, &end, 0);
-    if (errno != 0 || end == text || *end != '\0' || text[0] == '-' || v > 0xFFFFFFFFull) {
+    uint64_t v;
+    if (cli_parse_u64(text, UINT32_MAX, &v) != 0) {
         fprintf(stderr, "gnp record: %s: '%s' is not an integer 0..4294967295\n", flag, text);
         return -1;
     }
@@ -75,15 +70,12 @@ static int parse_u32(const char *flag, const char *text, uint32_t *out)
 
 static int parse_rate(const char *flag, const char *text, gnp_p15_t *out)
 {
-    char *end;
     double v;
-    errno = 0;
-    v = strtod(text, &end);
-    if (errno != 0 || end == text || *end != '\0' || !(v >= 0.0 && v <= 1.0)) {
+    if (cli_parse_real(text, 0.0, 1.0, &v) != 0) {
         fprintf(stderr, "gnp record: %s: '%s' is not a number in [0, 1]\n", flag, text);
         return -1;
     }
-    *out = (gnp_p15_t)lround(v * GNP_P15_ONE);
+    *out = sim_p15_from_real(v);
     return 0;
 }
 
@@ -244,10 +236,7 @@ int cmd_record(int argc, char **argv)
         case 'a': arena_path = optarg; break;
         case OPT_START: start_name = optarg; break;
         case OPT_SIGMA: {
-            char *end;
-            errno = 0;
-            sigma = strtod(optarg, &end);
-            if (errno != 0 || end == optarg || *end != '\0' || !(sigma >= 0.0 && sigma <= 1000.0)) {
+            if (cli_parse_real(optarg, 0.0, 1000.0, &sigma) != 0) {
                 fprintf(stderr, "gnp record: --sigma: '%s' is not a number in [0, 1000]\n", optarg);
                 bad = -1;
             }

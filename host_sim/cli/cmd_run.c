@@ -50,32 +50,6 @@ static int bad(const char *flag, const char *value, const char *want)
     return CLI_BAD_INPUT;
 }
 
-static int parse_real(const char *text, double lo, double hi, double *out)
-{
-    char *end;
-    double v;
-    errno = 0;
-    v = strtod(text, &end);
-    if (errno != 0 || end == text || *end != '\0' || !(v >= lo && v <= hi)) {
-        return -1;
-    }
-    *out = v;
-    return 0;
-}
-
-static int parse_u64(const char *text, uint64_t max, uint64_t *out)
-{
-    char *end;
-    unsigned long long v;
-    errno = 0;
-    v = strtoull(text, &end, 10);
-    if (errno != 0 || end == text || *end != '\0' || text[0] == '-' || v > max) {
-        return -1;
-    }
-    *out = (uint64_t)v;
-    return 0;
-}
-
 static int write_csv(const char *path, const char *genome_path, const char *arena_path,
                      const char *start_name, const sim_episode_t *ep, const sim_trace_row_t *trace,
                      const sim_episode_result_t *res)
@@ -167,17 +141,17 @@ int cmd_run(int argc, char **argv)
         case OPT_START: start_name = optarg; break;
         case OPT_POSE: pose_text = optarg; break;
         case 'n':
-            if (parse_u64(optarg, 10000000, &steps) != 0 || steps == 0) {
+            if (cli_parse_u64(optarg, 10000000, &steps) != 0 || steps == 0) {
                 return bad("--steps", optarg, "a count in 1..10000000");
             }
             break;
         case 's':
-            if (parse_real(optarg, 0, 1023, &sigma) != 0) {
+            if (cli_parse_real(optarg, 0, 1023, &sigma) != 0) {
                 return bad("--sigma", optarg, "a number in 0..1023");
             }
             break;
         case OPT_SEED:
-            if (parse_u64(optarg, UINT64_MAX, &seed) != 0) {
+            if (cli_parse_u64(optarg, UINT64_MAX, &seed) != 0) {
                 return bad("--seed", optarg, "an unsigned 64-bit integer");
             }
             break;
@@ -190,7 +164,7 @@ int cmd_run(int argc, char **argv)
         case OPT_EPS:
         case OPT_ALPHA:
         case OPT_GAMMA:
-            if (parse_real(optarg, 0, 1, &v) != 0) {
+            if (cli_parse_real(optarg, 0, 1, &v) != 0) {
                 return bad(c == OPT_EPS ? "--epsilon" : c == OPT_ALPHA ? "--alpha" : "--gamma", optarg,
                            "a number in 0..1");
             }

@@ -1,5 +1,4 @@
 /* cmd_train.c - `gnp train`: evolve GNP-TSRL genomes (docs/training.md). */
-#include <errno.h>
 #include <getopt.h>
 #include <inttypes.h>
 #include <stdio.h>
@@ -68,15 +67,8 @@ enum {
 
 static int parse_u32(const char *flag, const char *s, uint32_t *out)
 {
-    char *end = NULL;
-    unsigned long long v;
-    errno = 0;
-    if (*s == '\0' || *s == '-' || *s == '+') {
-        fprintf(stderr, "gnp train: %s: '%s' is not a non-negative integer\n", flag, s);
-        return -1;
-    }
-    v = strtoull(s, &end, 10);
-    if (errno != 0 || *end != '\0' || v > UINT32_MAX) {
+    uint64_t v;
+    if (cli_parse_u64(s, UINT32_MAX, &v) != 0) {
         fprintf(stderr, "gnp train: %s: '%s' is not a non-negative integer\n", flag, s);
         return -1;
     }
