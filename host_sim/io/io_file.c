@@ -29,6 +29,63 @@ void io_set_err(char *err, size_t err_len, const char *fmt, ...)
     va_end(ap);
 }
 
+/* Room for n more bytes and the terminator; false once out of memory. */
+static bool strbuf_reserve(io_strbuf_t *sb, size_t n)
+{
+    if (sb->oom) {
+        return false;
+    }
+    if (sb->len + n + 1 > sb->cap) {
+        size_t ncap = sb->cap == 0 ? 4096 : sb->cap;
+        char *nbuf;
+        while (sb->len + n + 1 > ncap) {
+            ncap *= 2;
+        }
+        nbuf = realloc(sb->buf, ncap);
+        if (nbuf == NULL) {
+            sb->oom = true;
+            return false;
+        }
+        sb->buf = nbuf;
+        sb->cap = ncap;
+    }
+    return true;
+}
+
+void io_strbuf_putn(io_strbuf_t *sb, const char *s, size_t n)
+{
+    if (!strbuf_reserve(sb, n)) {
+        return;
+    }
+    memcpy(sb->buf + sb->len, s, n);
+    sb->len += n;
+    sb->buf[sb->len] = '\0';
+}
+
+void io_strbuf_puts(io_strbuf_t *sb, const char *s)
+{
+    io_strbuf_putn(sb, s, strlen(s));
+}
+
+void io_strbuf_printf(io_strbuf_t *sb, const char *fmt, ...)
+{
+    va_list ap;
+    int n;
+    va_start(ap, fmt);
+    n = vsnprintf(NULL, 0, fmt, ap);
+    va_end(ap);
+    if (n < 0) {
+        sb->oom = true;
+    }
+    if (sb->oom || !strbuf_reserve(sb, (size_t)n)) {
+        return;
+    }
+    va_start(ap, fmt);
+    vsnprintf(sb->buf + sb->len, (size_t)n + 1, fmt, ap);
+    va_end(ap);
+    sb->len += (size_t)n;
+}
+
 int io_file_read(const char *path, size_t max_len, char **data, size_t *len, char *err,
                  size_t err_len)
 {

@@ -13,6 +13,7 @@
 #ifndef IO_FILE_H
 #define IO_FILE_H
 
+#include <stdbool.h>
 #include <stddef.h>
 
 /* Read the whole file into a new NUL-terminated buffer (free() it).
@@ -21,6 +22,21 @@
 /* printf into a caller's error buffer (nothing when err is NULL or
  * err_len 0): the one way host modules fill their `err` arguments. */
 void io_set_err(char *err, size_t err_len, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+
+/* A growing NUL-terminated string for writing files in memory before
+ * io_file_write_atomic().  Start from {0}; after an allocation failure oom
+ * stays set and every call is a no-op, so callers check once at the end
+ * (then free buf, which may be NULL). */
+typedef struct {
+    char *buf;
+    size_t len;
+    size_t cap;
+    bool oom;
+} io_strbuf_t;
+
+void io_strbuf_putn(io_strbuf_t *sb, const char *s, size_t n);
+void io_strbuf_puts(io_strbuf_t *sb, const char *s);
+void io_strbuf_printf(io_strbuf_t *sb, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
 int io_file_read(const char *path, size_t max_len, char **data, size_t *len, char *err,
                  size_t err_len);

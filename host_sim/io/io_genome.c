@@ -242,119 +242,64 @@ void io_genome_fault_text(const gnp_genome_t *g, const gnp_fault_t *f, char *out
 
 /* ---- writing ------------------------------------------------------------- */
 
-/* A growing string; after an allocation failure every call is a no-op and
- * oom stays set, so callers check once at the end. */
-typedef struct {
-    char *buf;
-    size_t len;
-    size_t cap;
-    bool oom;
-} sb_t;
-
-static void sb_putn(sb_t *sb, const char *s, size_t n)
-{
-    if (sb->oom) {
-        return;
-    }
-    if (sb->len + n + 1 > sb->cap) {
-        size_t ncap = sb->cap == 0 ? 4096 : sb->cap;
-        char *nbuf;
-        while (sb->len + n + 1 > ncap) {
-            ncap *= 2;
-        }
-        nbuf = realloc(sb->buf, ncap);
-        if (nbuf == NULL) {
-            sb->oom = true;
-            return;
-        }
-        sb->buf = nbuf;
-        sb->cap = ncap;
-    }
-    memcpy(sb->buf + sb->len, s, n);
-    sb->len += n;
-    sb->buf[sb->len] = '\0';
-}
-
-static void sb_puts(sb_t *sb, const char *s)
-{
-    sb_putn(sb, s, strlen(s));
-}
-
-static void sb_printf(sb_t *sb, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-
-static void sb_printf(sb_t *sb, const char *fmt, ...)
-{
-    char tmp[256];
-    va_list ap;
-    int n;
-    va_start(ap, fmt);
-    n = vsnprintf(tmp, sizeof tmp, fmt, ap);
-    va_end(ap);
-    if (n < 0 || (size_t)n >= sizeof tmp) {
-        sb->oom = true; /* never happens: every format here is short */
-        return;
-    }
-    sb_putn(sb, tmp, (size_t)n);
-}
-
-static void sb_indent(sb_t *sb, int n)
+static void sb_indent(io_strbuf_t *sb, int n)
 {
     static const char spaces[] = "                                ";
     while (n > 0) {
         int k = n < 32 ? n : 32;
-        sb_putn(sb, spaces, (size_t)k);
+        io_strbuf_putn(sb, spaces, (size_t)k);
         n -= k;
     }
 }
 
 /* JSON string: quotes, backslashes and control characters escaped, other
  * bytes (UTF-8 included) as they are. */
-static void sb_json_string(sb_t *sb, const char *s)
+static void sb_json_string(io_strbuf_t *sb, const char *s)
 {
-    sb_putn(sb, "\"", 1);
+    io_strbuf_putn(sb, "\"", 1);
     for (; *s != '\0'; s++) {
         unsigned char c = (unsigned char)*s;
         switch (c) {
         case '"':
-            sb_puts(sb, "\\\"");
+            io_strbuf_puts(sb, "\\\"");
             break;
         case '\\':
-            sb_puts(sb, "\\\\");
+            io_strbuf_puts(sb, "\\\\");
             break;
         case '\n':
-            sb_puts(sb, "\\n");
+            io_strbuf_puts(sb, "\\n");
             break;
         case '\t':
-            sb_puts(sb, "\\t");
+            io_strbuf_puts(sb, "\\t");
             break;
         case '\r':
-            sb_puts(sb, "\\r");
+            io_strbuf_puts(sb, "\\r");
             break;
         default:
             if (c < 0x20) {
-                sb_printf(sb, "\\u%04x", c);
+                io_strbuf_printf(sb, "\\u%04x", c);
             } else {
-                sb_putn(sb, s, 1);
+                io_strbuf_putn(sb, s, 1);
             }
             break;
         }
     }
-    sb_putn(sb, "\"", 1);
+    io_strbuf_putn(sb, "\"", 1);
 }
 
 /* The shortest decimal form that reads back as the same double; integers
  * without a fraction.  Non-finite values have no JSON form: null. */
-static void sb_json_number(sb_t *sb, double v)
+static void sb_json_number(io_strbuf_t *sb, double v)
 {
     char tmp[40];
     int prec;
     if (!isfinite(v)) {
-        sb_puts(sb, "null");
+        io_strbuf_puts(sb, "null");
         return;
     }
     if (v == floor(v) && fabs(v) < 1e15) {
         snprintf(tmp, sizeof tmp, "%.0f", v);
-        sb_puts(sb, tmp);
+        io_strbuf_puts(sb, tmp);
         return;
     }
     for (prec = 15; prec < 17; prec++) {
@@ -366,32 +311,32 @@ static void sb_json_number(sb_t *sb, double v)
     if (prec == 17) {
         snprintf(tmp, sizeof tmp, "%.17g", v);
     }
-    sb_puts(sb, tmp);
+    io_strbuf_puts(sb, tmp);
 }
 
-static void print_json_inline(sb_t *sb, const cJSON *v, size_t limit);
+static void print_json_inline(io_strbuf_t *sb, const cJSON *v, size_t limit);
 
-static void print_json_children_inline(sb_t *sb, const cJSON *v, size_t limit)
+static void print_json_children_inline(io_strbuf_t *sb, const cJSON *v, size_t limit)
 {
     const cJSON *c;
     bool obj = cJSON_IsObject(v);
-    sb_puts(sb, obj ? "{" : "[");
+    io_strbuf_puts(sb, obj ? "{" : "[");
     for (c = v->child; c != NULL && sb->len <= limit; c = c->next) {
         if (c != v->child) {
-            sb_puts(sb, ", ");
+            io_strbuf_puts(sb, ", ");
         }
         if (obj) {
             sb_json_string(sb, c->string != NULL ? c->string : "");
-            sb_puts(sb, ": ");
+            io_strbuf_puts(sb, ": ");
         }
         print_json_inline(sb, c, limit);
     }
-    sb_puts(sb, obj ? "}" : "]");
+    io_strbuf_puts(sb, obj ? "}" : "]");
 }
 
 /* v on one line.  Stops early (output incomplete) once sb->len > limit: the
  * caller only wants to know whether it fits. */
-static void print_json_inline(sb_t *sb, const cJSON *v, size_t limit)
+static void print_json_inline(io_strbuf_t *sb, const cJSON *v, size_t limit)
 {
     if (cJSON_IsObject(v) || cJSON_IsArray(v)) {
         print_json_children_inline(sb, v, limit);
@@ -400,21 +345,21 @@ static void print_json_inline(sb_t *sb, const cJSON *v, size_t limit)
     } else if (cJSON_IsNumber(v)) {
         sb_json_number(sb, v->valuedouble);
     } else if (cJSON_IsTrue(v)) {
-        sb_puts(sb, "true");
+        io_strbuf_puts(sb, "true");
     } else if (cJSON_IsFalse(v)) {
-        sb_puts(sb, "false");
+        io_strbuf_puts(sb, "false");
     } else {
-        sb_puts(sb, "null"); /* null, and cJSON_Raw / invalid items, which a parse never makes */
+        io_strbuf_puts(sb, "null"); /* null, and cJSON_Raw / invalid items, which a parse never makes */
     }
 }
 
 /* v at column col with the given indent: on one line if that fits in
  * INLINE_WIDTH columns, else one member per line. */
-static void print_json_value(sb_t *sb, const cJSON *v, int indent, int col)
+static void print_json_value(io_strbuf_t *sb, const cJSON *v, int indent, int col)
 {
     const cJSON *c;
     bool obj = cJSON_IsObject(v);
-    sb_t one = {0};
+    io_strbuf_t one = {0};
 
     print_json_inline(&one, v, INLINE_WIDTH);
     if (one.oom) {
@@ -424,64 +369,64 @@ static void print_json_value(sb_t *sb, const cJSON *v, int indent, int col)
     }
     if ((!obj && !cJSON_IsArray(v)) || v->child == NULL || (size_t)col + one.len <= INLINE_WIDTH) {
         if (one.len > 0) {
-            sb_putn(sb, one.buf, one.len);
+            io_strbuf_putn(sb, one.buf, one.len);
         }
         free(one.buf);
         return;
     }
     free(one.buf);
-    sb_puts(sb, obj ? "{\n" : "[\n");
+    io_strbuf_puts(sb, obj ? "{\n" : "[\n");
     for (c = v->child; c != NULL; c = c->next) {
         size_t start = sb->len;
         sb_indent(sb, indent + 2);
         if (obj) {
             sb_json_string(sb, c->string != NULL ? c->string : "");
-            sb_puts(sb, ": ");
+            io_strbuf_puts(sb, ": ");
         }
         print_json_value(sb, c, indent + 2, (int)(sb->len - start));
-        sb_puts(sb, c->next != NULL ? ",\n" : "\n");
+        io_strbuf_puts(sb, c->next != NULL ? ",\n" : "\n");
     }
     sb_indent(sb, indent);
-    sb_puts(sb, obj ? "}" : "]");
+    io_strbuf_puts(sb, obj ? "}" : "]");
 }
 
-static void print_connections(sb_t *sb, const char *key, const gnp_branch_t *b)
+static void print_connections(io_strbuf_t *sb, const char *key, const gnp_branch_t *b)
 {
     unsigned r;
-    sb_printf(sb, "\"%s\": [", key);
+    io_strbuf_printf(sb, "\"%s\": [", key);
     for (r = 0; r < GNP_CONNECTIONS; r++) {
-        sb_printf(sb, "%s{\"to\": %u, \"q\": %d}", r == 0 ? "" : ", ", b->target[r], b->q[r]);
+        io_strbuf_printf(sb, "%s{\"to\": %u, \"q\": %d}", r == 0 ? "" : ", ", b->target[r], b->q[r]);
     }
-    sb_puts(sb, "]");
+    io_strbuf_puts(sb, "]");
 }
 
-static void print_node(sb_t *sb, const gnp_genome_t *g, unsigned i)
+static void print_node(io_strbuf_t *sb, const gnp_genome_t *g, unsigned i)
 {
     const gnp_node_t *node = &g->node[i];
     unsigned ip;
     if (node->kind == GNP_NODE_START) {
-        sb_printf(sb, "    {\"id\": %u, \"kind\": \"start\", \"next\": %u}", i,
+        io_strbuf_printf(sb, "    {\"id\": %u, \"kind\": \"start\", \"next\": %u}", i,
                   node->sub[0].branch[0].target[0]);
         return;
     }
-    sb_printf(sb, "    {\"id\": %u, \"kind\": \"%s\", \"sub\": [\n", i, kind_name(node->kind));
+    io_strbuf_printf(sb, "    {\"id\": %u, \"kind\": \"%s\", \"sub\": [\n", i, kind_name(node->kind));
     for (ip = 0; ip < GNP_SUBNODES; ip++) {
         const gnp_subnode_t *s = &node->sub[ip];
         if (node->kind == GNP_NODE_JUDGMENT) {
-            sb_printf(sb, "      {\"sensor\": %u, \"beta\": %d, \"alpha\": %d, \"q\": %d, ",
+            io_strbuf_printf(sb, "      {\"sensor\": %u, \"beta\": %d, \"alpha\": %d, \"q\": %d, ",
                       s->function, s->param[GNP_PARAM_BETA], s->param[GNP_PARAM_ALPHA], s->q);
             print_connections(sb, "near", &s->branch[0]);
-            sb_puts(sb, ", ");
+            io_strbuf_puts(sb, ", ");
             print_connections(sb, "far", &s->branch[1]);
         } else {
-            sb_printf(sb, "      {\"wheel\": \"%s\", \"speed\": %d, \"q\": %d, ",
+            io_strbuf_printf(sb, "      {\"wheel\": \"%s\", \"speed\": %d, \"q\": %d, ",
                       s->function == GNP_WHEEL_RIGHT ? "right" : "left",
                       s->param[GNP_PARAM_SPEED], s->q);
             print_connections(sb, "next", &s->branch[0]);
         }
-        sb_puts(sb, ip + 1 < GNP_SUBNODES ? "},\n" : "}\n");
+        io_strbuf_puts(sb, ip + 1 < GNP_SUBNODES ? "},\n" : "}\n");
     }
-    sb_puts(sb, "    ]}");
+    io_strbuf_puts(sb, "    ]}");
 }
 
 char *io_genome_to_json(const gnp_genome_t *g, const io_genome_meta_t *meta_in, char *err,
@@ -491,7 +436,7 @@ char *io_genome_to_json(const gnp_genome_t *g, const io_genome_meta_t *meta_in, 
     const io_genome_meta_t *meta = meta_in;
     gnp_fault_t fault;
     char why[160];
-    sb_t sb = {0};
+    io_strbuf_t sb = {0};
     unsigned i;
 
     if (meta == NULL) {
@@ -512,37 +457,37 @@ char *io_genome_to_json(const gnp_genome_t *g, const io_genome_meta_t *meta_in, 
         return NULL;
     }
 
-    sb_puts(&sb, "{\n");
-    sb_printf(&sb, "  \"format\": \"%s\",\n", IO_GENOME_FORMAT_NAME);
-    sb_printf(&sb, "  \"format_version\": %d,\n", GNP_GENOME_FORMAT_VERSION);
-    sb_printf(&sb, "  \"name\": \"%s\",\n", meta->name);
-    sb_printf(&sb, "  \"case\": \"%s\",\n", meta->case_name);
+    io_strbuf_puts(&sb, "{\n");
+    io_strbuf_printf(&sb, "  \"format\": \"%s\",\n", IO_GENOME_FORMAT_NAME);
+    io_strbuf_printf(&sb, "  \"format_version\": %d,\n", GNP_GENOME_FORMAT_VERSION);
+    io_strbuf_printf(&sb, "  \"name\": \"%s\",\n", meta->name);
+    io_strbuf_printf(&sb, "  \"case\": \"%s\",\n", meta->case_name);
     if (meta->seed <= ((uint64_t)1 << 53)) {
-        sb_printf(&sb, "  \"seed\": %llu,\n", (unsigned long long)meta->seed);
+        io_strbuf_printf(&sb, "  \"seed\": %llu,\n", (unsigned long long)meta->seed);
     } else {
-        sb_printf(&sb, "  \"seed\": \"%llu\",\n", (unsigned long long)meta->seed);
+        io_strbuf_printf(&sb, "  \"seed\": \"%llu\",\n", (unsigned long long)meta->seed);
     }
-    sb_printf(&sb, "  \"generation\": %lu,\n", (unsigned long)meta->generation);
-    sb_puts(&sb, "  \"fitness\": ");
+    io_strbuf_printf(&sb, "  \"generation\": %lu,\n", (unsigned long)meta->generation);
+    io_strbuf_puts(&sb, "  \"fitness\": ");
     sb_json_number(&sb, meta->fitness);
-    sb_puts(&sb, ",\n  \"config\": ");
+    io_strbuf_puts(&sb, ",\n  \"config\": ");
     if (meta->config == NULL) {
-        sb_puts(&sb, "{}");
+        io_strbuf_puts(&sb, "{}");
     } else {
         print_json_value(&sb, meta->config, 2, 12);
     }
-    sb_puts(&sb, ",\n");
-    sb_printf(&sb, "  \"subnodes\": %d,\n", GNP_SUBNODES);
-    sb_printf(&sb, "  \"connections\": %d,\n", GNP_CONNECTIONS);
-    sb_printf(&sb, "  \"q_scale\": %d,\n", GNP_Q12_ONE);
-    sb_printf(&sb, "  \"n_nodes\": %u,\n", g->n_nodes);
-    sb_printf(&sb, "  \"checksum\": \"0x%08lx\",\n", (unsigned long)gnp_genome_checksum(g));
-    sb_puts(&sb, "  \"nodes\": [\n");
+    io_strbuf_puts(&sb, ",\n");
+    io_strbuf_printf(&sb, "  \"subnodes\": %d,\n", GNP_SUBNODES);
+    io_strbuf_printf(&sb, "  \"connections\": %d,\n", GNP_CONNECTIONS);
+    io_strbuf_printf(&sb, "  \"q_scale\": %d,\n", GNP_Q12_ONE);
+    io_strbuf_printf(&sb, "  \"n_nodes\": %u,\n", g->n_nodes);
+    io_strbuf_printf(&sb, "  \"checksum\": \"0x%08lx\",\n", (unsigned long)gnp_genome_checksum(g));
+    io_strbuf_puts(&sb, "  \"nodes\": [\n");
     for (i = 0; i < g->n_nodes; i++) {
         print_node(&sb, g, i);
-        sb_puts(&sb, i + 1 < g->n_nodes ? ",\n" : "\n");
+        io_strbuf_puts(&sb, i + 1 < g->n_nodes ? ",\n" : "\n");
     }
-    sb_puts(&sb, "  ]\n}\n");
+    io_strbuf_puts(&sb, "  ]\n}\n");
     if (sb.oom) {
         free(sb.buf);
         io_set_err(err, err_len, "out of memory");
