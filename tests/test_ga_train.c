@@ -72,8 +72,8 @@ static void test_threads_give_identical_evaluations(void **state)
     cfg.trials = 2;
     random_population(&a, &cfg);
     random_population(&b, &cfg);
-    e1 = ga_evaluator_new(&cfg, 1, err, sizeof err);
-    e2 = ga_evaluator_new(&cfg, 2, err, sizeof err);
+    e1 = ga_evaluator_new(&cfg, 1, NULL, err, sizeof err);
+    e2 = ga_evaluator_new(&cfg, 2, NULL, err, sizeof err);
     assert_non_null(e1);
     assert_non_null(e2);
     assert_int_equal(ga_evaluator_threads(e2), 2);
@@ -116,7 +116,7 @@ static void test_method_gnp_does_not_learn(void **state)
     tiny_config(&cfg);
     cfg.method = GA_METHOD_GNP;
     random_population(&a, &cfg);
-    e = ga_evaluator_new(&cfg, 2, err, sizeof err);
+    e = ga_evaluator_new(&cfg, 2, NULL, err, sizeof err);
     assert_non_null(e);
     assert_int_equal(ga_evaluate_population(e, &a, 0, &trials, &steps, err, sizeof err), 0);
     for (k = 0; k < cfg.population; k++) {
@@ -229,7 +229,7 @@ static void test_elite_never_gets_worse_and_remeasures_exactly(void **state)
     assert_int_equal(info.next_gen, 8);
     assert_int_equal(pop.ind[0].origin, 1 /* elite */);
     assert_true(fabs(pop.ind[0].fitness - last) < 5e-9);
-    e = ga_evaluator_new(&cfg, 1, err, sizeof err);
+    e = ga_evaluator_new(&cfg, 1, NULL, err, sizeof err);
     assert_non_null(e);
     assert_int_equal(ga_remeasure(e, &pop.ind[0], &again, err, sizeof err), 0);
     assert_true(again == pop.ind[0].fitness);

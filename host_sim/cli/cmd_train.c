@@ -224,18 +224,17 @@ int cmd_train(int argc, char **argv)
         fprintf(stderr, "gnp train: %s\n", err);
         return CLI_BAD_INPUT;
     }
-    if ((generations != NULL && ga_config_set(&cfg, "run.generations", generations, err,
-                                              sizeof err) != 0) ||
-        (population != NULL && ga_config_set(&cfg, "ga.population", population, err,
-                                             sizeof err) != 0) ||
-        (seed != NULL && ga_config_set(&cfg, "run.seed", seed, err, sizeof err) != 0)) {
-        /* err names the setting; say which flag set it. */
-        fprintf(stderr, "gnp train: --%s: %s\n",
-                generations != NULL && strncmp(err, "run.generations", 15) == 0 ? "generations"
-                : population != NULL && strncmp(err, "ga.population", 13) == 0  ? "population"
-                                                                                 : "seed",
-                err);
-        return CLI_BAD_INPUT;
+    {
+        /* Each flag on its own, so the message names the flag that set it. */
+        static const char *const keys[] = {"run.generations", "ga.population", "run.seed"};
+        static const char *const flags[] = {"generations", "population", "seed"};
+        const char *values[] = {generations, population, seed};
+        for (k = 0; k < 3; k++) {
+            if (values[k] != NULL && ga_config_set(&cfg, keys[k], values[k], err, sizeof err) != 0) {
+                fprintf(stderr, "gnp train: --%s: %s\n", flags[k], err);
+                return CLI_BAD_INPUT;
+            }
+        }
     }
     for (k = 0; k < n_sets; k++) {
         if (ga_config_set_assignment(&cfg, sets[k], err, sizeof err) != 0) {

@@ -24,10 +24,15 @@ struct ga_evaluator {
     size_t capacity;
 };
 
-ga_evaluator_t *ga_evaluator_new(const ga_config_t *cfg, uint32_t threads, char *err,
-                                 size_t err_len)
+ga_evaluator_t *ga_evaluator_new(const ga_config_t *cfg, uint32_t threads, bool *bad_input,
+                                 char *err, size_t err_len)
 {
     ga_evaluator_t *ev = calloc(1, sizeof *ev);
+    bool dummy;
+    if (bad_input == NULL) {
+        bad_input = &dummy;
+    }
+    *bad_input = false;
     if (ev == NULL) {
         snprintf(err, err_len, "out of memory");
         return NULL;
@@ -41,6 +46,7 @@ ga_evaluator_t *ga_evaluator_new(const ga_config_t *cfg, uint32_t threads, char 
         return NULL;
     }
     if (sim_arena_load(ev->arena, cfg->arena, err, err_len) != 0) {
+        *bad_input = true;
         ga_evaluator_free(ev);
         return NULL;
     }
@@ -53,6 +59,7 @@ ga_evaluator_t *ga_evaluator_new(const ga_config_t *cfg, uint32_t threads, char 
         if (s == NULL) {
             snprintf(err, err_len, "episode.start = %s: %s has no start pose of that name",
                      cfg->start, cfg->arena);
+            *bad_input = true;
             ga_evaluator_free(ev);
             return NULL;
         }

@@ -26,9 +26,11 @@
 typedef struct ga_evaluator ga_evaluator_t;
 
 /* Load the arena and set up threads (0 = all online cores).  Returns NULL
- * with err naming the arena file or the problem. */
-ga_evaluator_t *ga_evaluator_new(const ga_config_t *cfg, uint32_t threads, char *err,
-                                 size_t err_len);
+ * with err naming the arena file or the problem; *bad_input (if not NULL)
+ * then tells a bad arena or start name (true) from a lack of memory or
+ * threads (false). */
+ga_evaluator_t *ga_evaluator_new(const ga_config_t *cfg, uint32_t threads, bool *bad_input,
+                                 char *err, size_t err_len);
 void ga_evaluator_free(ga_evaluator_t *ev);
 
 /* Threads actually used. */

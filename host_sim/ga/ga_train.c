@@ -399,9 +399,12 @@ int ga_train(const ga_config_t *cfg, const ga_train_options_t *opt, ga_train_res
         }
     }
     /* Everything that can reject the input comes before the first write. */
-    run.ev = ga_evaluator_new(cfg, opt->threads, err, err_len);
-    if (run.ev == NULL) {
-        return GA_TRAIN_BAD_INPUT;
+    {
+        bool bad_input;
+        run.ev = ga_evaluator_new(cfg, opt->threads, &bad_input, err, err_len);
+        if (run.ev == NULL) {
+            return bad_input ? GA_TRAIN_BAD_INPUT : GA_TRAIN_FAILED;
+        }
     }
     res.threads = ga_evaluator_threads(run.ev);
     rc = start(&run, err, err_len);
