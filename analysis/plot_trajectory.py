@@ -42,6 +42,8 @@ def read_arena(path):
                 name = tok[1]
             elif tok[0] in ("boundary", "obstacle", "wall"):
                 v = [float(t) for t in tok[1:]]
+                if len(v) % 2:
+                    raise ValueError("odd number of coordinates")
                 pts = list(zip(v[0::2], v[1::2]))
                 if tok[0] != "wall":
                     pts.append(pts[0])
