@@ -347,7 +347,10 @@ $(B)/io-test/io_export_run_json: tests/io_export_run.c $(IO_SRCS:%.c=$(B)/host/%
 	$(call msg,LINK,$@)
 	$(Q)$(CC) $(HOST_SIM_CFLAGS) -O2 $(HOST_FP) -DIO_RUN_FROM_JSON $^ -lcjson -lm -o $@
 
-genomes/%.h: genomes/%.json $(B)/gnp
+# The header follows its genome file; gnp itself is only needed, not a
+# reason to re-export (a format change is caught by the header's #error
+# checks), so a fresh checkout leaves the committed headers as they are.
+genomes/%.h: genomes/%.json | $(B)/gnp
 	$(Q)$(B)/gnp export $< -o $@
 
 # libFuzzer on the genome reader, seeded with the test files (not part of
@@ -411,8 +414,8 @@ train: deps
 	@$(MAKE) --no-print-directory $(GNP)
 	@run='$(RUN)'; [ -n "$$run" ] || run=runs/$(PRESET)-$$(date +%Y%m%d-%H%M%S); \
 	mkdir -p genomes && \
-	$(GNP) train $(TRAIN_FLAGS) --run "$$run" \
-	    --export-json genomes/trained.json --export-header genomes/trained.h && \
+	$(GNP) train $(TRAIN_FLAGS) --run "$$run" --export-json genomes/trained.json && \
+	$(GNP) export genomes/trained.json -o genomes/trained.h && \
 	echo "train: run in $$run; best genome in genomes/trained.json and genomes/trained.h"
 
 
