@@ -68,7 +68,7 @@ help:
 	@echo "make firmware-bench  instructions per control step on the emulated Cortex-M0 / M3"
 	@echo "make bench           simulator robot-steps/s and callgrind instructions per step"
 	@echo "make reproduce       the paper's experiment into results/RESULTS (RUNS GENERATIONS ...)"
-	@echo "make reproduce-quick every stage of it at a small scale (about 10 minutes)"
+	@echo "make reproduce-quick every stage of it at a small scale (a few minutes)"
 	@echo "make analysis        remake tables, figures and REPORT.md of results/RESULTS"
 	@echo "make sim-plots       the simulator's documentation figures"
 	@echo "make firmware-lib    the core for the host and for Cortex-M0+, with sizes"
@@ -638,7 +638,7 @@ REPRO_VARS = RESULTS=results/$(RESULTS) GNP=$(GNP) PYTHON=$(PYTHON) GENERATIONS=
 reproduce: deps $(GNP)
 	$(REPRO_VARS) host_sim/reproduce.sh
 
-# Every stage at a small scale: about 10 minutes on 2 cores.
+# Every stage at a small scale: 3 minutes on 2 quiet cores (measured), 6 when shared.
 reproduce-quick: deps $(GNP)
 	$(MAKE) --no-print-directory reproduce RESULTS=$(if $(filter paper,$(RESULTS)),quick,$(RESULTS)) \
 	  RUNS=$(or $(RUNS),10) GENERATIONS=$(or $(GENERATIONS),50) POPULATION=$(or $(POPULATION),150) \
