@@ -30,7 +30,8 @@ endif
 
 # Debian packages the project needs (make deps installs the missing ones).
 DEPS_PKGS := libbox2d-dev libcmocka-dev libcjson-dev libinih-dev qemu-system-arm \
-             gcc-arm-none-eabi gcc-riscv64-unknown-elf python3-matplotlib python3-scipy python3-numpy graphviz valgrind
+             gcc-arm-none-eabi gcc-riscv64-unknown-elf python3-matplotlib python3-scipy python3-numpy graphviz \
+             fonts-dejavu-core valgrind
 
 # The firmware core's flags (STYLE.md): C99, warnings as errors.
 STRICT   := -std=c99 -pedantic -Wall -Wextra -Wconversion -Wshadow \

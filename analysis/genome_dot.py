@@ -117,7 +117,12 @@ def render_png(dot_path, png_path):
     if shutil.which("dot") is None:
         print("genome_dot.py: graphviz 'dot' not found; wrote only " + dot_path, file=sys.stderr)
         return False
-    subprocess.run(["dot", "-Tpng", "-Gdpi=90", dot_path, "-o", png_path], check=True)
+    done = subprocess.run(["dot", "-Tpng", "-Gdpi=90", dot_path, "-o", png_path],
+                          stderr=subprocess.PIPE, text=True)
+    if done.returncode != 0:
+        print(f"genome_dot.py: dot could not render {png_path}: {done.stderr.strip()}; "
+              f"wrote only {dot_path}", file=sys.stderr)
+        return False
     return True
 
 
