@@ -88,9 +88,9 @@ static uint8_t run_subnode(gnp_agent_t *agent, uint8_t kind, const gnp_subnode_t
                            const uint16_t sensors[GNP_SENSORS], unsigned *units)
 {
     if (kind == (uint8_t)GNP_NODE_JUDGMENT) {
-        uint16_t x = sensors[s->function];
-        bool near = gnp_fuzzy_near(x > GNP_SENSOR_MAX ? (uint16_t)GNP_SENSOR_MAX : x,
-                                   (uint16_t)s->param[GNP_PARAM_BETA],
+        /* A value above 1023 needs no clamp: alpha <= 1023 (validated), so it
+         * is "near" exactly as 1023 would be. */
+        bool near = gnp_fuzzy_near(sensors[s->function], (uint16_t)s->param[GNP_PARAM_BETA],
                                    (uint16_t)s->param[GNP_PARAM_ALPHA], gnp_rng_u15(&agent->rng));
         *units += GNP_DELAY_JUDGMENT;
         return near ? (uint8_t)GNP_BRANCH_NEAR : (uint8_t)GNP_BRANCH_FAR;
