@@ -214,14 +214,14 @@ HOST_LIBS     := -lm -pthread
 
 SIM_SRCS     := host_sim/sim/sim_rng.c host_sim/sim/sim_robot.c host_sim/sim/sim_ir.c \
                 host_sim/sim/sim_arena.c host_sim/sim/sim_world.c host_sim/sim/sim_episode.c \
-                host_sim/sim/sim_batch.c
+                host_sim/sim/sim_batch.c host_sim/sim/sim_behaviour.c
 SIM_CXX_SRCS := host_sim/sim/sim_box2d.cpp
 HOST_SRCS     += $(SIM_SRCS) host_sim/cli/cmd_run.c host_sim/cli/cmd_bench.c
 HOST_CXX_SRCS += $(SIM_CXX_SRCS)
 HOST_LIBS     += -lbox2d
 SIM_TEST_OBJS := $(SIM_SRCS:%.c=$(B)/test/%.o) $(SIM_CXX_SRCS:%.cpp=$(B)/test/%.o)
 
-SIM_TESTS     := sim_ir sim_robot sim_arena sim_world sim_episode sim_determinism
+SIM_TESTS     := sim_ir sim_robot sim_arena sim_world sim_episode sim_determinism sim_behaviour
 SIM_TEST_BINS := $(SIM_TESTS:%=$(B)/test/tests/test_%)
 TEST_BINS     += $(SIM_TEST_BINS)
 $(SIM_TEST_BINS): $(B)/test/tests/test_%: $(B)/test/tests/test_%.o \
@@ -422,7 +422,7 @@ train: deps
 
 # ---- the gnp program (host_sim/cli) -----------------------------------------------
 
-HOST_SRCS += host_sim/cli/gnp_main.c host_sim/cli/cli_args.c
+HOST_SRCS += host_sim/cli/gnp_main.c host_sim/cli/cli_args.c host_sim/cli/cli_model.c
 GNP := $(B)/gnp
 
 HOST_OBJS = $(HOST_SRCS:%.c=$(B)/host/%.o) $(HOST_CXX_SRCS:%.cpp=$(B)/host/%.o)

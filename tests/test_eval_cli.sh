@@ -18,7 +18,7 @@ IMPL=host_sim/arenas/implementation.arena
 starts=$(grep -c '^start ' $IMPL)
 rows=$(($(wc -l <"$dir/e1.csv") - 1))
 [ "$rows" -eq $((2 * starts * 2)) ] || fail "$rows rows, expected 2 genomes x $starts starts x 2 reps"
-head -1 "$dir/e1.csv" | grep -qx 'case,run,genome,method,start,rep,seed,steps,avg_reward,contact_steps' ||
+head -1 "$dir/e1.csv" | grep -qx 'case,run,genome,method,start,rep,seed,steps,avg_reward,contact_steps,avg_signal,node_executions,reward_per_node,band_share,mean_wall_mm,wall_passed,outer_laps,contact_share,ir_model,score,signal' ||
     fail "unexpected header: $(head -1 "$dir/e1.csv")"
 awk -F, 'NR > 1 && ($1 != "W" || $8 != 300 || $9 < -1 || $9 > 1) { bad = 1 } END { exit bad }' \
     "$dir/e1.csv" || fail "a row has the wrong case, steps or an average reward outside [-1, 1]"

@@ -2,6 +2,7 @@
 #include "gnp_test_util.h"
 
 #include <math.h>
+#include <string.h>
 
 #include "gnp/gnp_reward.h"
 
@@ -57,12 +58,55 @@ static void test_condition_c(void **state)
     assert_false(gnp_reward_near_wall(s));
 }
 
+static void test_median3_filter(void **state)
+{
+    gnp_median3_t f;
+    uint16_t in[GNP_SENSORS] = {0}, out[GNP_SENSORS];
+    static const uint16_t seq[] = {500, 100, 900, 300, 300, 1023, 0, 1000};
+    uint16_t hist[8];
+    unsigned t, k;
+    (void)state;
+    gnp_median3_init(&f);
+    for (t = 0; t < sizeof seq / sizeof seq[0]; t++) {
+        for (k = 0; k < GNP_SENSORS; k++) {
+            in[k] = (uint16_t)(seq[t] + k); /* each sensor its own series */
+        }
+        hist[t] = seq[t];
+        gnp_median3_push(&f, in, out);
+        for (k = 0; k < GNP_SENSORS; k++) {
+            unsigned want;
+            if (t == 0) {
+                want = hist[0];
+            } else if (t == 1) {
+                want = hist[0] < hist[1] ? hist[0] : hist[1];
+            } else {
+                unsigned a = hist[t - 2], b = hist[t - 1], c = hist[t];
+                /* the middle one of three: sum minus min minus max */
+                unsigned lo = a < b ? (a < c ? a : c) : (b < c ? b : c);
+                unsigned hi = a > b ? (a > c ? a : c) : (b > c ? b : c);
+                want = a + b + c - lo - hi;
+            }
+            assert_int_equal(out[k], want + k);
+        }
+    }
+    /* A single outlier never gets through once two readings agree. */
+    gnp_median3_init(&f);
+    memset(in, 0, sizeof in);
+    gnp_median3_push(&f, in, out);
+    gnp_median3_push(&f, in, out);
+    in[4] = 1023;
+    gnp_median3_push(&f, in, out);
+    assert_int_equal(out[4], 0);
+    assert_false(gnp_reward_near_wall(out));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_speed_pair_is_correctly_rounded),
         cmocka_unit_test(test_known_values),
         cmocka_unit_test(test_condition_c),
+        cmocka_unit_test(test_median3_filter),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

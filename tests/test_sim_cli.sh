@@ -18,16 +18,33 @@ out=$("$GNP" run -g $WF -a host_sim/arenas/implementation.arena --start p01 -n 5
     -o "$dir/run.csv") || fail "gnp run failed"
 rows=$(grep -vc '^#' "$dir/run.csv")
 [ "$rows" -eq 501 ] || fail "run.csv has $rows lines, expected a header and 500 rows"
-grep -q '^step,x_mm,y_mm,heading_rad,s0,s1,s2,s3,s4,s5,s6,s7,reward_in_q12,vL,vR,contact,reward_q12,reward$' \
+grep -q '^step,x_mm,y_mm,heading_rad,s0,s1,s2,s3,s4,s5,s6,s7,reward_in_q12,vL,vR,contact,reward_q12,reward,signal_q12$' \
     "$dir/run.csv" || fail "run.csv: unexpected header"
 printed=$(echo "$out" | sed -n 's/^fitness \([-0-9.]*\) over 500 steps.*/\1/p')
 [ -n "$printed" ] || fail "gnp run printed no fitness: $out"
 # The fitness is the mean of the reward column, and the file says so too.
 mean=$(grep -v '^#' "$dir/run.csv" | awk -F, 'NR > 1 { s += $17 } END { printf "%.6f", s / 4096 / (NR - 1) }')
 [ "$mean" = "$printed" ] || fail "mean reward $mean, printed fitness $printed"
-grep -q "^# fitness: $printed" "$dir/run.csv" || fail "the CSV's fitness line differs from $printed"
+infile=$(sed -n 's/^# fitness: //p' "$dir/run.csv")
+awk "BEGIN { d = $infile - $printed; exit !(d < 5e-7 && d > -5e-7) }" ||
+    fail "the CSV's fitness line $infile differs from $printed"
 # A wall follower near the wall earns: the run is real.
 awk "BEGIN { exit !($printed > 0.3) }" || fail "the wall follower scored only $printed"
+# The fed reward is the previous step's learning signal, which is eq. (7)
+# on the noisy readings by default.
+grep -v '^#' "$dir/run.csv" | awk -F, 'NR > 2 && $13 != prev { bad = 1 } { prev = $19 } END { exit bad }' ||
+    fail "reward_in_q12 is not the previous row's signal_q12"
+# The behaviour line, and the same numbers in the file.
+band=$(echo "$out" | sed -n 's/^behaviour: \([0-9.]*\) % of steps 5-40 mm from a wall.*//p')
+[ -n "$band" ] || fail "gnp run printed no behaviour line: $out"
+grep -q '^# behaviour: band_share ' "$dir/run.csv" || fail "run.csv has no behaviour line"
+echo "$out" | grep -q '^model: ir khepera1, score clean, signal noisy$' || fail "default model not printed: $out"
+# The first model's settings give the first model's score: the mean of the
+# noisy signal column.
+"$GNP" run -g $WF -a host_sim/arenas/implementation.arena --start p01 -n 500 --seed 9 --ir-model khepera2 \
+    --score noisy -o "$dir/first.csv" >"$dir/first.out" || fail "gnp run --ir-model khepera2 --score noisy failed"
+grep -v '^#' "$dir/first.csv" | awk -F, 'NR > 1 && $17 != $19 { bad = 1 } END { exit bad }' ||
+    fail "with --score noisy the score is not the noisy signal"
 # Same seed, same file; another seed, another run.
 "$GNP" run -g $WF -a host_sim/arenas/implementation.arena --start p01 -n 500 --seed 9 \
     -o "$dir/again.csv" >/dev/null || fail "second run failed"
@@ -58,6 +75,9 @@ expect_bad "has no start pose 'nowhere'" -g $WF --start nowhere -o "$dir/bad.csv
 expect_bad "over a wall or outside" -g $WF --pose 10,300,0 -o "$dir/bad.csv"
 expect_bad "--pose" -g $WF --pose 10,300 -o "$dir/bad.csv"
 expect_bad "--steps" -g $WF -n 0 -o "$dir/bad.csv"
+expect_bad "--ir-model: 'khepera9' is not khepera1 or khepera2" -g $WF --ir-model khepera9 -o "$dir/bad.csv"
+expect_bad "--score: 'dirty' is not clean or noisy" -g $WF --score dirty -o "$dir/bad.csv"
+expect_bad "--signal: 'x' is not noisy, clean or median3" -g $WF --signal x -o "$dir/bad.csv"
 expect_bad "--sigma" -g $WF -s -1 -o "$dir/bad.csv"
 expect_bad "--case" -g $WF --case C -o "$dir/bad.csv"
 expect_bad "--alpha" -g $WF --alpha 1.5 -o "$dir/bad.csv"
@@ -69,6 +89,8 @@ expect_bad "unknown option" -g $WF --speed 3 -o "$dir/bad.csv"
 "$GNP" bench --episodes 8 --steps 300 --threads 2 >"$dir/bench.out" || fail "gnp bench failed"
 grep -q 'results identical to the sequential run: yes' "$dir/bench.out" || fail "$(cat "$dir/bench.out")"
 "$GNP" bench --ir-sweep "$dir/ir.csv" || fail "gnp bench --ir-sweep failed"
-grep -q '^0,20.0,450.000000$' "$dir/ir.csv" || fail "ir sweep: s2 at 20 mm does not read 450"
+grep -q '^khepera2,0,20.0,450.000000$' "$dir/ir.csv" || fail "ir sweep: khepera2's s2 at 20 mm does not read 450"
+grep -q '^khepera1,0,20.0,190.000000$' "$dir/ir.csv" || fail "ir sweep: khepera1's s2 at 20 mm does not read 190"
+grep -q '^khepera1,0,50.5,0.000000$' "$dir/ir.csv" || fail "ir sweep: khepera1's s2 reads beyond 50 mm"
 "$PYTHON" analysis/sensor_response.py "$dir/ir.csv" -o "$dir/ir.png" || fail "sensor_response.py failed"
 echo "test_sim_cli: ok"

@@ -5,7 +5,12 @@
  *
  * If the model changes on purpose (sensor model, kinematics, reward timing,
  * seeds), the hash changes: check why, then update GOLDEN_HASH with the
- * value this test prints. */
+ * value this test prints.
+ *
+ * FIRST_MODEL_HASH is the hash of the first model (Khepera II table, score
+ * from the noisy readings), unchanged since it was made: the settings that
+ * select it (ir khepera2, score noisy, signal noisy) must keep giving
+ * exactly what the first trained genomes were trained and reported on. */
 #include "gnp_test_util.h"
 
 #include <stdio.h>
@@ -14,7 +19,8 @@
 #include "sim/sim_batch.h"
 #include "sim/sim_episode.h"
 
-#define GOLDEN_HASH 0x5483415b74c7624aull
+#define GOLDEN_HASH 0x246ae676f9abc0d7ull
+#define FIRST_MODEL_HASH 0x5483415b74c7624aull
 #define JOBS 12
 #define STEPS 1000
 
@@ -22,6 +28,9 @@ static sim_arena_t arena;
 static gnp_genome_t genomes[JOBS];
 static sim_trace_row_t seq_trace[JOBS][STEPS], par_trace[JOBS][STEPS];
 static sim_job_t jobs[JOBS];
+/* The model the tests run: the defaults, or the first model. */
+static sim_ir_model_t ir_model = SIM_IR_DEFAULT;
+static sim_score_t score = SIM_SCORE_CLEAN;
 
 static int setup(void **state)
 {
@@ -50,6 +59,7 @@ static sim_episode_t job_episode(unsigned k)
         ep.learn.alpha = GNP_P15_RATIO(70, 100);
     }
     ep.steps = STEPS;
+    ep.score = score;
     return ep;
 }
 
@@ -69,13 +79,17 @@ static uint64_t hash_trace(uint64_t h, const sim_trace_row_t *rows, size_t n)
         h = test_fnv1a(h, &r->right, sizeof r->right);
         h = test_fnv1a(h, &r->contact, sizeof r->contact);
         h = test_fnv1a(h, &r->reward_q12, sizeof r->reward_q12);
+        /* The first model had one reward: its hash has no separate signal. */
+        if (score != SIM_SCORE_NOISY) {
+            h = test_fnv1a(h, &r->signal_q12, sizeof r->signal_q12);
+        }
     }
     return h;
 }
 
 static uint64_t run_sequential(void)
 {
-    sim_world_t *w = sim_world_create(&arena);
+    sim_world_t *w = sim_world_create(&arena, ir_model);
     uint64_t h = TEST_FNV_INIT;
     unsigned k;
     assert_non_null(w);
@@ -99,6 +113,29 @@ static void test_golden_hash(void **state)
     if (h1 != GOLDEN_HASH) {
         fail_msg("trace hash 0x%016llx, golden 0x%016llx", (unsigned long long)h1,
                  (unsigned long long)GOLDEN_HASH);
+    }
+}
+
+/* The first model, selected by settings, gives the first model's trace:
+ * and its learning signal is its score, step by step. */
+static void test_first_model_hash(void **state)
+{
+    uint64_t h;
+    unsigned k, t;
+    (void)state;
+    ir_model = SIM_IR_KHEPERA2;
+    score = SIM_SCORE_NOISY;
+    h = run_sequential();
+    for (k = 0; k < JOBS; k++) {
+        for (t = 0; t < STEPS; t++) {
+            assert_int_equal(seq_trace[k][t].signal_q12, seq_trace[k][t].reward_q12);
+        }
+    }
+    ir_model = SIM_IR_DEFAULT;
+    score = SIM_SCORE_CLEAN;
+    if (h != FIRST_MODEL_HASH) {
+        fail_msg("first model's trace hash 0x%016llx, golden 0x%016llx", (unsigned long long)h,
+                 (unsigned long long)FIRST_MODEL_HASH);
     }
 }
 
@@ -137,14 +174,14 @@ static void test_threads_equal_sequential(void **state)
     }
     for (t = 0; t < sizeof threads / sizeof threads[0]; t++) {
         set_jobs(order);
-        assert_int_equal(sim_batch_run(&arena, jobs, JOBS, threads[t]), 0);
+        assert_int_equal(sim_batch_run(&arena, ir_model, jobs, JOBS, threads[t]), 0);
         check_jobs(order, threads[t]);
     }
 }
 
 static void test_pool_reuse_any_order(void **state)
 {
-    sim_pool_t *pool = sim_pool_create(&arena, 3);
+    sim_pool_t *pool = sim_pool_create(&arena, ir_model, 3);
     unsigned order[JOBS], k, round;
     (void)state;
     assert_non_null(pool);
@@ -166,6 +203,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_golden_hash),
+        cmocka_unit_test(test_first_model_hash),
         cmocka_unit_test(test_threads_equal_sequential),
         cmocka_unit_test(test_pool_reuse_any_order),
     };

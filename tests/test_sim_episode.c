@@ -69,12 +69,17 @@ static void test_defaults_are_the_papers(void **state)
     assert_int_equal(ep.learn.alpha, 3277);   /* 0.10 */
     assert_int_equal(ep.learn.gamma, 29491);  /* 0.90 */
     assert_true(ep.learn.learning);
+    /* The score describes where the robot is; the agent learns from what
+     * it can compute on board (DESIGN.md). */
+    assert_int_equal(ep.score, SIM_SCORE_CLEAN);
+    assert_int_equal(ep.signal, SIM_SIGNAL_NOISY);
+    assert_false(ep.behaviour);
 }
 
 /* Along the south wall at 20 mm (s5 reads about 330): eq. (7) by hand. */
 static void test_reward_by_hand(void **state)
 {
-    sim_world_t *w = sim_world_create(&training);
+    sim_world_t *w = sim_world_create(&training, SIM_IR_DEFAULT);
     sim_episode_result_t res;
     sim_episode_t ep;
     int t;
@@ -116,7 +121,7 @@ static void test_reward_by_hand(void **state)
  * (touching): full speed earns nothing. */
 static void test_reward_c_zero(void **state)
 {
-    sim_world_t *w = sim_world_create(&open_room);
+    sim_world_t *w = sim_world_create(&open_room, SIM_IR_DEFAULT);
     sim_episode_result_t res;
     sim_episode_t ep;
     int t;
@@ -155,12 +160,12 @@ static void test_reward_c_zero(void **state)
     sim_world_destroy(w);
 }
 
-/* What the trace says is what the agent got: r(t-1) fed at step t, r(t)
+/* What the trace says is what the agent got: l(t-1) fed at step t, l(t)
  * computed from s(t+1) and the wheels of step t, fitness = mean r. */
 static void test_trace_is_consistent_and_replays(void **state)
 {
     test_rng_t rng = {77};
-    sim_world_t *w = sim_world_create(&training);
+    sim_world_t *w = sim_world_create(&training, SIM_IR_DEFAULT);
     sim_episode_result_t res;
     sim_episode_t ep;
     gnp_agent_t after, replay;
@@ -185,9 +190,9 @@ static void test_trace_is_consistent_and_replays(void **state)
         for (t = 0; t < 1000; t++) {
             gnp_wheels_t wh;
             assert_int_equal(trace[t].step, t);
-            assert_int_equal(trace[t].reward_in_q12, t == 0 ? 0 : trace[t - 1].reward_q12);
+            assert_int_equal(trace[t].reward_in_q12, t == 0 ? 0 : trace[t - 1].signal_q12);
             if (t + 1 < 1000) {
-                assert_int_equal(trace[t].reward_q12,
+                assert_int_equal(trace[t].signal_q12,
                                  gnp_reward_q12(trace[t + 1].sensors, trace[t].right, trace[t].left));
             }
             assert_true(trace[t].reward == (double)trace[t].reward_q12 / 4096.0);
@@ -206,9 +211,89 @@ static void test_trace_is_consistent_and_replays(void **state)
     sim_world_destroy(w);
 }
 
+/* The score and the learning signal in open space, 900 mm from any wall,
+ * driving straight with sigma 50: the score (C from the noise-free values)
+ * is 0 at every step; the noisy signal is not (some sensor's noise crosses
+ * 100 in about 17 % of steps); the on-board median of 3 rarely is. */
+static void test_score_and_signals_in_open_space(void **state)
+{
+    static const sim_signal_t signals[] = {SIM_SIGNAL_NOISY, SIM_SIGNAL_CLEAN, SIM_SIGNAL_MEDIAN3};
+    sim_world_t *w = sim_world_create(&open_room, SIM_IR_DEFAULT);
+    sim_episode_result_t res;
+    sim_episode_t ep;
+    unsigned k;
+    int t;
+    (void)state;
+    assert_non_null(w);
+    constant_speed_genome(&genome, 1, 1); /* 0.8 mm a step: 1000 steps stay in the open */
+    for (k = 0; k < 3; k++) {
+        int earning = 0;
+        ep = episode(1000, 500, 90, 1000, 50);
+        ep.signal = signals[k];
+        assert_int_equal(sim_episode_run(w, &ep, NULL, trace, &res, NULL), SIM_EPISODE_OK);
+        assert_true(res.fitness == 0.0);
+        for (t = 0; t < 1000; t++) {
+            assert_int_equal(trace[t].reward_q12, 0);
+            earning += trace[t].signal_q12 != 0;
+            assert_int_equal(trace[t].reward_in_q12, t == 0 ? 0 : trace[t - 1].signal_q12);
+        }
+        if (signals[k] == SIM_SIGNAL_NOISY) {
+            assert_true(earning > 120 && earning < 230); /* 17 % of 1000 */
+        } else if (signals[k] == SIM_SIGNAL_CLEAN) {
+            assert_int_equal(earning, 0);
+        } else {
+            assert_true(earning < 40);
+        }
+    }
+    /* The first model's score is the noisy reward. */
+    ep = episode(1000, 500, 90, 1000, 50);
+    ep.score = SIM_SCORE_NOISY;
+    assert_int_equal(sim_episode_run(w, &ep, NULL, trace, &res, NULL), SIM_EPISODE_OK);
+    assert_true(res.fitness > 0.0);
+    for (t = 0; t < 1000; t++) {
+        assert_int_equal(trace[t].reward_q12, trace[t].signal_q12);
+    }
+    sim_world_destroy(w);
+}
+
+/* The median-3 signal is the core's filter over the readings the robot
+ * saw, the first reading included; with sigma 0 every signal is the score. */
+static void test_median3_signal_is_the_cores_filter(void **state)
+{
+    test_rng_t rng = {99};
+    sim_world_t *w = sim_world_create(&training, SIM_IR_DEFAULT);
+    sim_episode_result_t res;
+    sim_episode_t ep;
+    gnp_median3_t f;
+    uint16_t filtered[GNP_SENSORS];
+    int t;
+    (void)state;
+    assert_non_null(w);
+    test_genome_random(&genome, GNP_MAX_NODES, &rng, 2000);
+    ep = episode(0, 0, 0, 1000, 50);
+    ep.start = training.start[0].pose;
+    ep.signal = SIM_SIGNAL_MEDIAN3;
+    assert_int_equal(sim_episode_run(w, &ep, NULL, trace, &res, NULL), SIM_EPISODE_OK);
+    gnp_median3_init(&f);
+    gnp_median3_push(&f, trace[0].sensors, filtered);
+    for (t = 0; t + 1 < 1000; t++) {
+        gnp_median3_push(&f, trace[t + 1].sensors, filtered);
+        assert_int_equal(trace[t].signal_q12, gnp_reward_q12(filtered, trace[t].right, trace[t].left));
+    }
+    ep.noise_sigma = 0.0;
+    ep.signal = SIM_SIGNAL_NOISY;
+    assert_int_equal(sim_episode_run(w, &ep, NULL, trace, &res, NULL), SIM_EPISODE_OK);
+    for (t = 0; t < 1000; t++) {
+        assert_int_equal(trace[t].signal_q12, trace[t].reward_q12);
+    }
+    assert_true(res.signal_sum_q12 == res.reward_sum_q12);
+    assert_true(res.node_executions >= 1000);
+    sim_world_destroy(w);
+}
+
 static void test_errors(void **state)
 {
-    sim_world_t *w = sim_world_create(&training);
+    sim_world_t *w = sim_world_create(&training, SIM_IR_DEFAULT);
     sim_episode_t ep;
     gnp_fault_t fault;
     (void)state;
@@ -259,6 +344,8 @@ int main(void)
         cmocka_unit_test(test_reward_by_hand),
         cmocka_unit_test(test_reward_c_zero),
         cmocka_unit_test(test_trace_is_consistent_and_replays),
+        cmocka_unit_test(test_score_and_signals_in_open_space),
+        cmocka_unit_test(test_median3_signal_is_the_cores_filter),
         cmocka_unit_test(test_errors),
         cmocka_unit_test(test_seeds_and_start_picking),
     };

@@ -16,22 +16,47 @@ static sim_arena_t arena;
 
 static void test_table_points(void **state)
 {
-    /* DESIGN.md's table, point by point. */
-    static const double d[] = {0, 5, 8, 10, 20, 30, 40, 50, 60, 70, 80, 90, 100};
-    static const double v[] = {1023, 1023, 1023, 1000, 450, 275, 190, 150, 125, 110, 100, 90, 80};
+    /* The two tables of sim_ir.h, point by point. */
+    static const double d2[] = {0, 5, 8, 10, 20, 30, 40, 50, 60, 70, 80, 90, 100};
+    static const double v2[] = {1023, 1023, 1023, 1000, 450, 275, 190, 150, 125, 110, 100, 90, 80};
+    static const double d1[] = {0, 2, 4, 5, 10, 15, 20, 25, 30, 35, 40, 45, 50};
+    static const double v1[] = {1023, 1023, 1023, 1000, 450, 275, 190, 150, 125, 110, 100, 50, 0};
     size_t k;
     (void)state;
-    for (k = 0; k < sizeof d / sizeof d[0]; k++) {
-        assert_true(sim_ir_response(d[k]) == v[k]);
+    for (k = 0; k < sizeof d2 / sizeof d2[0]; k++) {
+        assert_true(sim_ir_response(SIM_IR_KHEPERA2, d2[k]) == v2[k]);
+        assert_true(sim_ir_response(SIM_IR_KHEPERA1, d1[k]) == v1[k]);
     }
     /* Linear in between, 0 beyond reach, 1023 when pressed into a wall. */
-    assert_true(fabs(sim_ir_response(9.0) - 1011.5) < 1e-12);
-    assert_true(fabs(sim_ir_response(15.0) - 725.0) < 1e-12);
-    assert_true(fabs(sim_ir_response(47.5) - 160.0) < 1e-12);
-    assert_true(fabs(sim_ir_response(95.0) - 85.0) < 1e-12);
-    assert_true(sim_ir_response(100.001) == 0.0);
-    assert_true(sim_ir_response(1e9) == 0.0);
-    assert_true(sim_ir_response(-3.0) == 1023.0);
+    assert_true(fabs(sim_ir_response(SIM_IR_KHEPERA2, 9.0) - 1011.5) < 1e-12);
+    assert_true(fabs(sim_ir_response(SIM_IR_KHEPERA2, 15.0) - 725.0) < 1e-12);
+    assert_true(fabs(sim_ir_response(SIM_IR_KHEPERA2, 47.5) - 160.0) < 1e-12);
+    assert_true(fabs(sim_ir_response(SIM_IR_KHEPERA2, 95.0) - 85.0) < 1e-12);
+    assert_true(sim_ir_response(SIM_IR_KHEPERA2, 100.001) == 0.0);
+    assert_true(sim_ir_response(SIM_IR_KHEPERA2, 1e9) == 0.0);
+    assert_true(sim_ir_response(SIM_IR_KHEPERA2, -3.0) == 1023.0);
+    assert_true(fabs(sim_ir_response(SIM_IR_KHEPERA1, 4.5) - 1011.5) < 1e-12);
+    assert_true(fabs(sim_ir_response(SIM_IR_KHEPERA1, 7.5) - 725.0) < 1e-12);
+    assert_true(fabs(sim_ir_response(SIM_IR_KHEPERA1, 42.5) - 75.0) < 1e-12);
+    assert_true(sim_ir_response(SIM_IR_KHEPERA1, 50.001) == 0.0);
+    assert_true(sim_ir_response(SIM_IR_KHEPERA1, -3.0) == 1023.0);
+    assert_true(sim_ir_response(SIM_IR_KHEPERA1, NAN) == 1023.0);
+    assert_true(sim_ir_reach_mm(SIM_IR_KHEPERA1) == 50.0 && sim_ir_reach_mm(SIM_IR_KHEPERA2) == 100.0);
+}
+
+/* The names settings use, both ways. */
+static void test_model_names(void **state)
+{
+    sim_ir_model_t m = SIM_IR_KHEPERA2;
+    (void)state;
+    assert_int_equal(sim_ir_model_by_name("khepera1", &m), 0);
+    assert_int_equal(m, SIM_IR_KHEPERA1);
+    assert_int_equal(sim_ir_model_by_name("khepera2", &m), 0);
+    assert_int_equal(m, SIM_IR_KHEPERA2);
+    assert_int_equal(sim_ir_model_by_name("khepera3", &m), -1);
+    assert_int_equal(m, SIM_IR_KHEPERA2);
+    assert_string_equal(sim_ir_model_name(SIM_IR_KHEPERA1), "khepera1");
+    assert_int_equal(SIM_IR_DEFAULT, SIM_IR_KHEPERA1);
 }
 
 static void test_rays_are_a_symmetric_weighting(void **state)
@@ -52,7 +77,7 @@ static void test_rays_are_a_symmetric_weighting(void **state)
 
 /* A 4 x 2 m room: the robot sits near the middle of its north wall
  * (y = 2000), every other wall beyond sensing range. */
-static sim_world_t *room(void)
+static sim_world_t *room(sim_ir_model_t ir)
 {
     const char *text = "gnp-arena 1\nboundary 0 0 4000 0 4000 2000 0 2000\nstart c 2000 1000 0\n";
     char err[256] = "";
@@ -60,7 +85,7 @@ static sim_world_t *room(void)
     if (sim_arena_parse(&arena, text, strlen(text), "room", err, sizeof err) != 0) {
         fail_msg("%s", err);
     }
-    w = sim_world_create(&arena);
+    w = sim_world_create(&arena, ir);
     assert_non_null(w);
     return w;
 }
@@ -69,7 +94,7 @@ static sim_world_t *room(void)
  * y = wall_y: each ray from the sensor's mount at angle h + mount + a_j
  * meets the wall at t = (wall_y - my) / sin(angle); it reads
  * table(t cos a_j), weighted. */
-static double expected(int k, double x, double y, double h, double wall_y)
+static double expected(sim_ir_model_t ir, int k, double x, double y, double h, double wall_y)
 {
     const sim_mount_t *m = &sim_khepera_sensors[k];
     sim_ir_ray_t r[SIM_IR_RAYS];
@@ -83,19 +108,18 @@ static double expected(int k, double x, double y, double h, double wall_y)
         double s = sin(h + m->angle + r[j].angle);
         if (s > 1e-9) {
             double t = (wall_y - my) / s;
-            v += r[j].weight * sim_ir_response(t * cos(r[j].angle));
+            v += r[j].weight * sim_ir_response(ir, t * cos(r[j].angle));
         }
     }
     return v;
 }
 
-static void test_facing_a_wall_reads_the_table(void **state)
+static void facing_a_wall_reads_the_table(sim_ir_model_t ir)
 {
-    static const double dist[] = {1, 5, 8, 9, 10, 15, 20, 25, 35, 50, 65, 80, 95, 99.5};
-    sim_world_t *w = room();
+    static const double dist[] = {1, 5, 8, 9, 10, 15, 20, 25, 35, 45, 50, 65, 80, 95, 99.5};
+    sim_world_t *w = room(ir);
     double value[GNP_SENSORS];
     size_t k;
-    (void)state;
     for (k = 0; k < sizeof dist / sizeof dist[0]; k++) {
         /* Facing north: the front sensors s2, s3 (27 mm forward) at dist. */
         sim_pose_t p;
@@ -104,23 +128,29 @@ static void test_facing_a_wall_reads_the_table(void **state)
         p.heading = PI / 2;
         assert_int_equal(sim_world_reset(w, p), 0);
         sim_world_sense(w, value);
-        assert_true(fabs(value[2] - sim_ir_response(dist[k])) < 1e-9);
-        assert_true(fabs(value[3] - sim_ir_response(dist[k])) < 1e-9);
+        assert_true(fabs(value[2] - sim_ir_response(ir, dist[k])) < 1e-9);
+        assert_true(fabs(value[3] - sim_ir_response(ir, dist[k])) < 1e-9);
         /* The back sensors see nothing. */
         assert_true(value[6] == 0.0 && value[7] == 0.0);
     }
     sim_world_destroy(w);
 }
 
-static void test_wall_at_angles_and_distances(void **state)
+static void test_facing_a_wall_reads_the_table(void **state)
+{
+    (void)state;
+    facing_a_wall_reads_the_table(SIM_IR_KHEPERA1);
+    facing_a_wall_reads_the_table(SIM_IR_KHEPERA2);
+}
+
+static void wall_at_angles_and_distances(sim_ir_model_t ir)
 {
     static const double gap[] = {5, 12, 20, 40, 70, 90};
     static const double turn_deg[] = {-60, -45, -30, -15, 0, 10, 25, 40, 60, 80};
-    sim_world_t *w = room();
+    sim_world_t *w = room(ir);
     double value[GNP_SENSORS];
     size_t a, g;
     int k;
-    (void)state;
     for (a = 0; a < sizeof turn_deg / sizeof turn_deg[0]; a++) {
         for (g = 0; g < sizeof gap / sizeof gap[0]; g++) {
             /* Every sensor, with the body's nearest point gap mm from the
@@ -132,10 +162,10 @@ static void test_wall_at_angles_and_distances(void **state)
             assert_int_equal(sim_world_reset(w, p), 0);
             sim_world_sense(w, value);
             for (k = 0; k < GNP_SENSORS; k++) {
-                double e = expected(k, p.x, p.y, p.heading, 2000);
+                double e = expected(ir, k, p.x, p.y, p.heading, 2000);
                 if (fabs(value[k] - e) > 1e-6) {
-                    fail_msg("sensor %d, turn %g deg, gap %g mm: %.9f, expected %.9f", k,
-                             turn_deg[a], gap[g], value[k], e);
+                    fail_msg("%s: sensor %d, turn %g deg, gap %g mm: %.9f, expected %.9f",
+                             sim_ir_model_name(ir), k, turn_deg[a], gap[g], value[k], e);
                 }
             }
         }
@@ -143,25 +173,37 @@ static void test_wall_at_angles_and_distances(void **state)
     sim_world_destroy(w);
 }
 
+static void test_wall_at_angles_and_distances(void **state)
+{
+    (void)state;
+    wall_at_angles_and_distances(SIM_IR_KHEPERA1);
+    wall_at_angles_and_distances(SIM_IR_KHEPERA2);
+}
+
 static void test_side_sensor_reads_less_at_an_angle(void **state)
 {
-    /* s0 looks left (85 deg): with the wall on the left at 30 mm, the reading
-     * falls as the robot turns away, and reaches 0 out of reach. */
-    sim_world_t *w = room();
-    double value[GNP_SENSORS], last = 2000;
-    int deg;
+    /* s0 looks left (85 deg): with the wall on the left at 30 mm (15 mm for
+     * the shorter Khepera I), the reading falls as the robot turns away, and
+     * reaches 0 out of reach. */
+    int ir;
     (void)state;
-    for (deg = 0; deg <= 60; deg += 10) {
-        sim_pose_t p;
-        p.x = 2000;
-        p.y = 2000 - 24.5 - 30;
-        p.heading = -(double)deg * PI / 180;
-        assert_int_equal(sim_world_reset(w, p), 0);
-        sim_world_sense(w, value);
-        assert_true(value[0] < last);
-        last = value[0];
+    for (ir = SIM_IR_KHEPERA1; ir <= SIM_IR_KHEPERA2; ir++) {
+        sim_world_t *w = room((sim_ir_model_t)ir);
+        double value[GNP_SENSORS], last = 2000;
+        int deg;
+        for (deg = 0; deg <= 90; deg += 10) {
+            sim_pose_t p;
+            p.x = 2000;
+            p.y = 2000 - 24.5 - (ir == SIM_IR_KHEPERA1 ? 15 : 30);
+            p.heading = -(double)deg * PI / 180;
+            assert_int_equal(sim_world_reset(w, p), 0);
+            sim_world_sense(w, value);
+            assert_true(last == 0.0 ? value[0] == 0.0 : value[0] < last);
+            last = value[0];
+        }
+        assert_true(last == 0.0);
+        sim_world_destroy(w);
     }
-    sim_world_destroy(w);
 }
 
 static void test_quantise(void **state)
@@ -214,6 +256,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_table_points),
+        cmocka_unit_test(test_model_names),
         cmocka_unit_test(test_rays_are_a_symmetric_weighting),
         cmocka_unit_test(test_facing_a_wall_reads_the_table),
         cmocka_unit_test(test_wall_at_angles_and_distances),

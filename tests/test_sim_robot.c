@@ -22,7 +22,7 @@ static sim_world_t *open_world(void)
     if (sim_arena_parse(&arena, text, strlen(text), "open", err, sizeof err) != 0) {
         fail_msg("%s", err);
     }
-    w = sim_world_create(&arena);
+    w = sim_world_create(&arena, SIM_IR_DEFAULT);
     assert_non_null(w);
     return w;
 }

@@ -55,7 +55,7 @@ static void test_never_inside_a_wall(void **state)
     (void)state;
     for (a = 0; a < 2; a++) {
         const sim_arena_t *ar = &arenas[a];
-        sim_world_t *w = sim_world_create(ar);
+        sim_world_t *w = sim_world_create(ar, SIM_IR_DEFAULT);
         unsigned ep;
         assert_non_null(w);
         for (ep = 0; ep < 40; ep++) {
@@ -101,8 +101,8 @@ static void test_never_inside_a_wall(void **state)
 static void test_free_path_equals_box2d(void **state)
 {
     test_rng_t rng = {99};
-    sim_world_t *fast = sim_world_create(&arenas[0]);
-    sim_world_t *slow = sim_world_create(&arenas[0]);
+    sim_world_t *fast = sim_world_create(&arenas[0], SIM_IR_DEFAULT);
+    sim_world_t *slow = sim_world_create(&arenas[0], SIM_IR_DEFAULT);
     int ep;
     (void)state;
     assert_non_null(fast);
@@ -140,7 +140,7 @@ static void test_free_path_equals_box2d(void **state)
  * world ran before (Box2D's state is rebuilt by reset). */
 static void test_reset_forgets_history(void **state)
 {
-    sim_world_t *w = sim_world_create(&arenas[1]);
+    sim_world_t *w = sim_world_create(&arenas[1], SIM_IR_DEFAULT);
     sim_pose_t first[300];
     test_rng_t rng;
     int round, t;

@@ -40,3 +40,40 @@ gnp_q12_t gnp_reward_q12(const uint16_t sensors[GNP_SENSORS], int right, int lef
     /* |sum| <= 20 and the entry <= 2^24 / 20: the product fits in 2^24. */
     return gnp_sat_q12(gnp_round_shift((int32_t)sum * straightness_q24[diff], 24 - GNP_Q12_FRAC_BITS));
 }
+
+void gnp_median3_init(gnp_median3_t *f)
+{
+    unsigned k;
+    for (k = 0; k < GNP_SENSORS; k++) {
+        f->older[k] = 0;
+        f->old[k] = 0;
+    }
+    f->count = 0;
+}
+
+static uint16_t median3(uint16_t a, uint16_t b, uint16_t c)
+{
+    uint16_t lo = a < b ? a : b;
+    uint16_t hi = a < b ? b : a;
+    return c <= lo ? lo : (c >= hi ? hi : c);
+}
+
+void gnp_median3_push(gnp_median3_t *f, const uint16_t in[GNP_SENSORS], uint16_t out[GNP_SENSORS])
+{
+    unsigned k;
+    for (k = 0; k < GNP_SENSORS; k++) {
+        uint16_t x = in[k];
+        if (f->count >= 2u) {
+            out[k] = median3(f->older[k], f->old[k], x);
+        } else if (f->count == 1u) {
+            out[k] = x < f->old[k] ? x : f->old[k];
+        } else {
+            out[k] = x;
+        }
+        f->older[k] = f->old[k];
+        f->old[k] = x;
+    }
+    if (f->count < 2u) {
+        f->count++;
+    }
+}

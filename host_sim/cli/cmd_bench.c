@@ -39,9 +39,11 @@ static void usage(FILE *out)
             "  -s, --sigma S        sensor noise sigma (default 50)\n"
             "      --seed S         seed of the genomes and episodes (default 1)\n"
             "      --single-only    skip the batch run (for callgrind)\n"
+            "      --ir-model M     IR response of the robot: khepera1 (default) or khepera2\n"
             "      --ir-sweep CSV   instead: write the noise-free front sensor (s2) value\n"
             "                       against its distance to a wall, at incidence 0, 30\n"
-            "                       and 60 degrees (for analysis/sensor_response.py)\n"
+            "                       and 60 degrees, for every IR model (for\n"
+            "                       analysis/sensor_response.py)\n"
             "  -h, --help           this text\n");
 }
 
@@ -63,7 +65,7 @@ __attribute__((noinline)) void bench_measured_episodes(sim_world_t *w, sim_job_t
     }
 }
 
-/* The IR model measured in the simulator: s2 facing a long wall, the robot
+/* The IR models measured in the simulator: s2 facing a long wall, the robot
  * turned by 0, 30 and 60 degrees, the sensor's mount 0.5 .. 130 mm from the
  * wall (perpendicular distance). */
 static int ir_sweep(const char *path)
@@ -73,22 +75,28 @@ static int ir_sweep(const char *path)
     const double pi = 3.14159265358979323846;
     const sim_mount_t *m = &sim_khepera_sensors[2];
     char err[256];
-    sim_world_t *w;
+    sim_world_t *w = NULL;
     FILE *f;
-    int a, k;
-    if (sim_arena_parse(&arena, room, sizeof room - 1, "ir-sweep room", err, sizeof err) != 0 ||
-        (w = sim_world_create(&arena)) == NULL) {
+    int a, k, ir;
+    if (sim_arena_parse(&arena, room, sizeof room - 1, "ir-sweep room", err, sizeof err) != 0) {
         fprintf(stderr, "gnp bench: %s\n", err);
         return CLI_FAILED;
     }
     f = fopen(path, "w");
     if (f == NULL) {
         fprintf(stderr, "gnp bench: %s: cannot write\n", path);
-        sim_world_destroy(w);
         return CLI_FAILED;
     }
     fprintf(f, "# gnp bench --ir-sweep: noise-free s2 value, robot turned by angle_deg from facing the wall\n");
-    fprintf(f, "angle_deg,distance_mm,value\n");
+    fprintf(f, "model,angle_deg,distance_mm,value\n");
+    for (ir = 0; sim_ir_model_names[ir] != NULL; ir++) {
+    sim_world_destroy(w);
+    w = sim_world_create(&arena, (sim_ir_model_t)ir);
+    if (w == NULL) {
+        fprintf(stderr, "gnp bench: out of memory\n");
+        fclose(f);
+        return CLI_FAILED;
+    }
     for (a = 0; a <= 60; a += 30) {
         for (k = 1; k <= 260; k++) {
             double d = 0.5 * k, v[GNP_SENSORS];
@@ -101,8 +109,9 @@ static int ir_sweep(const char *path)
                 continue; /* the body would overlap the wall */
             }
             sim_world_sense(w, v);
-            fprintf(f, "%d,%.1f,%.6f\n", a, d, v[2]);
+            fprintf(f, "%s,%d,%.1f,%.6f\n", sim_ir_model_names[ir], a, d, v[2]);
         }
+    }
     }
     sim_world_destroy(w);
     if (fclose(f) != 0) {
@@ -130,11 +139,13 @@ int cmd_bench(int argc, char **argv)
         {"threads", required_argument, NULL, 't'},  {"sigma", required_argument, NULL, 's'},
         {"seed", required_argument, NULL, 'S'},     {"single-only", no_argument, NULL, '1'},
         {"ir-sweep", required_argument, NULL, 'I'}, {"help", no_argument, NULL, 'h'},
+        {"ir-model", required_argument, NULL, 'M'},
         {NULL, 0, NULL, 0},
     };
     const char *arena_path = "host_sim/arenas/training.arena", *genome_path = NULL;
     unsigned long episodes = 200, steps = 1000, threads = 0, seed = 1;
     double sigma = 50.0;
+    sim_ir_model_t ir = SIM_IR_DEFAULT;
     int single_only = 0, c, rc = CLI_OK;
     char err[512];
     static sim_arena_t arena;
@@ -183,6 +194,12 @@ int cmd_bench(int argc, char **argv)
             }
             break;
         case '1': single_only = 1; break;
+        case 'M':
+            if (sim_ir_model_by_name(optarg, &ir) != 0) {
+                fprintf(stderr, "gnp bench: --ir-model: '%s' is not " SIM_IR_MODELS "\n", optarg);
+                return CLI_BAD_INPUT;
+            }
+            break;
         case 'I': return ir_sweep(optarg);
         case 'h': usage(stdout); return CLI_OK;
         default:
@@ -239,16 +256,17 @@ int cmd_bench(int argc, char **argv)
         jobs[k].episode = ep;
         batch[k].episode = ep;
     }
-    w = sim_world_create(&arena);
+    w = sim_world_create(&arena, ir);
     if (w == NULL) {
         fprintf(stderr, "gnp bench: out of memory\n");
         rc = CLI_FAILED;
         goto out;
     }
 
-    printf("bench: arena %s (%s), %s, %lu episodes x %lu steps, sigma %g, learning eps 0.01 alpha 0.10\n",
+    printf("bench: arena %s (%s), %s, %lu episodes x %lu steps, sigma %g, IR %s, learning eps 0.01 alpha "
+           "0.10\n",
            arena.name, arena_path, genome_path != NULL ? genome_path : "random paper-shaped genomes",
-           episodes, steps, sigma);
+           episodes, steps, sigma, sim_ir_model_name(ir));
     t0 = now_s();
     bench_measured_episodes(w, jobs, episodes);
     t1 = now_s();
@@ -269,7 +287,7 @@ int cmd_bench(int argc, char **argv)
            100.0 * (double)box2d / (double)total_steps, 100.0 * (double)contact / (double)total_steps,
            fit_sum / (double)episodes);
     if (!single_only) {
-        sim_pool_t *pool = sim_pool_create(&arena, (unsigned)threads);
+        sim_pool_t *pool = sim_pool_create(&arena, ir, (unsigned)threads);
         int same = 1;
         if (pool == NULL) {
             fprintf(stderr, "gnp bench: cannot start the thread pool\n");

@@ -24,6 +24,7 @@
 #include <cjson/cJSON.h>
 
 #include "cli/cli.h"
+#include "cli/cli_model.h"
 #include "io/io_file.h"
 #include "io/io_genome.h"
 #include "sim/sim_arena.h"
@@ -43,6 +44,7 @@ typedef struct {
     double epsilon, alpha, gamma, noise;
     uint64_t seed;
     unsigned threads;
+    cli_model_t model; /* the flags' part of the model */
 } eval_opts_t;
 
 typedef struct {
@@ -53,6 +55,7 @@ typedef struct {
     char case_name[IO_GENOME_CASE_MAX];
     char method[8];
     unsigned steps;
+    cli_model_t model;
 } eval_genome_t;
 
 static void usage(FILE *out)
@@ -64,8 +67,13 @@ static void usage(FILE *out)
             "in an arena it was not trained in, from every start position of the arena,\n"
             "--reps times each.  Genome k on the command line is training run k (1-based).\n"
             "\n"
-            "  -o, --out FILE       per-simulation CSV (required): case, run, genome, start,\n"
-            "                       rep, seed, steps, avg_reward, contact_steps\n"
+            "  -o, --out FILE       per-simulation CSV (required): case, run, genome, method,\n"
+            "                       start, rep, seed, steps, avg_reward (the mean score per\n"
+            "                       step, eq. 8), contact_steps, avg_signal (the learning\n"
+            "                       signal), node_executions, reward_per_node, and the\n"
+            "                       behaviour metrics band_share, mean_wall_mm, wall_passed,\n"
+            "                       outer_laps, contact_share (docs/experiments.md), ir_model,\n"
+            "                       score, signal\n"
             "  -a, --arena FILE     arena (default host_sim/arenas/implementation.arena)\n"
             "  -r, --reps N         repetitions per start position (default 30: with 10\n"
             "                       starts, the paper's 300 simulations per individual)\n"
@@ -79,6 +87,8 @@ static void usage(FILE *out)
             "      --method M       tsrl, rl (single stage) or gnp (no learning); default:\n"
             "                       the genome's training method, else tsrl\n"
             "      --case NAME      case label for every row (default: each genome's case)\n"
+            CLI_MODEL_HELP
+            "                      (one IR model for all genomes of a call)\n"
             "  -s, --seed N         base seed (default 1)\n"
             "  -j, --threads N      worker threads (default: all cores)\n"
             "      --visits FILE    also count node/connection visits (repetition 0 of each\n"
@@ -133,7 +143,8 @@ static uint64_t run_seed(uint64_t base, unsigned genome, unsigned start, unsigne
 
 static int parse_args(int argc, char **argv, eval_opts_t *o, int *first_genome)
 {
-    enum { OPT_EPS = 256, OPT_ALPHA, OPT_GAMMA, OPT_NOISE, OPT_METHOD, OPT_CASE, OPT_VISITS };
+    enum { OPT_EPS = 256, OPT_ALPHA, OPT_GAMMA, OPT_NOISE, OPT_METHOD, OPT_CASE, OPT_VISITS, OPT_IR, OPT_SCORE,
+           OPT_SIGNAL };
     static const struct option longopts[] = {
         {"out", required_argument, NULL, 'o'},      {"arena", required_argument, NULL, 'a'},
         {"reps", required_argument, NULL, 'r'},     {"steps", required_argument, NULL, 'n'},
@@ -142,7 +153,8 @@ static int parse_args(int argc, char **argv, eval_opts_t *o, int *first_genome)
         {"method", required_argument, NULL, OPT_METHOD}, {"case", required_argument, NULL, OPT_CASE},
         {"seed", required_argument, NULL, 's'},     {"threads", required_argument, NULL, 'j'},
         {"visits", required_argument, NULL, OPT_VISITS}, {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
+        {"ir-model", required_argument, NULL, OPT_IR}, {"score", required_argument, NULL, OPT_SCORE},
+        {"signal", required_argument, NULL, OPT_SIGNAL}, {NULL, 0, NULL, 0}};
     unsigned long long v;
     int c;
     gnp_learning_t probe;
@@ -160,6 +172,7 @@ static int parse_args(int argc, char **argv, eval_opts_t *o, int *first_genome)
     o->noise = 50.0;
     o->seed = 1;
     o->threads = 0;
+    cli_model_init(&o->model);
     optind = 1;
     while ((c = getopt_long(argc, argv, "o:a:r:n:s:j:h", longopts, NULL)) != -1) {
         switch (c) {
@@ -207,6 +220,14 @@ static int parse_args(int argc, char **argv, eval_opts_t *o, int *first_genome)
             break;
         case OPT_CASE: o->case_name = optarg; break;
         case OPT_VISITS: o->visits_path = optarg; break;
+        case OPT_IR:
+        case OPT_SCORE:
+        case OPT_SIGNAL:
+            if (cli_model_flag(&o->model, "eval", c == OPT_IR ? "--ir-model" : c == OPT_SCORE ? "--score" : "--signal",
+                               optarg) != 0) {
+                return CLI_BAD_INPUT;
+            }
+            break;
         case 'h': usage(stdout); return -1;
         default: usage(stderr); return CLI_BAD_INPUT;
         }
@@ -249,6 +270,16 @@ static int load_genomes(const eval_opts_t *o, char **paths, unsigned n, eval_gen
             return -1;
         }
         snprintf(g[k].method, sizeof g[k].method, "%s", method);
+        if (cli_model_for(&o->model, g[k].meta.config, "eval", paths[k], &g[k].model) != 0) {
+            return -1;
+        }
+        /* One pool, one world model: the genomes must agree on it. */
+        if (k > 0 && g[k].model.ir != g[0].model.ir) {
+            fprintf(stderr,
+                    "gnp eval: %s was trained with IR model %s, %s with %s: choose one with --ir-model\n",
+                    paths[0], sim_ir_model_name(g[0].model.ir), paths[k], sim_ir_model_name(g[k].model.ir));
+            return -1;
+        }
         snprintf(g[k].case_name, sizeof g[k].case_name, "%s",
                  o->case_name != NULL ? o->case_name
                                       : (g[k].meta.case_name[0] != '\0' ? g[k].meta.case_name : "?"));
@@ -372,14 +403,25 @@ static int write_rows(const eval_opts_t *o, const eval_genome_t *genomes, unsign
         fprintf(stderr, "gnp eval: out of memory\n");
         return -1;
     }
-    fprintf(f, "case,run,genome,method,start,rep,seed,steps,avg_reward,contact_steps\n");
+    fprintf(f, "case,run,genome,method,start,rep,seed,steps,avg_reward,contact_steps,avg_signal,"
+               "node_executions,reward_per_node,band_share,mean_wall_mm,wall_passed,outer_laps,"
+               "contact_share,ir_model,score,signal\n");
     for (k = 0; k < n_genomes; k++) {
         for (s = 0; s < arena->n_starts; s++) {
             for (r = 0; r < o->reps; r++, j++) {
-                fprintf(f, "%s,%u,%s,%s,%s,%u,%llu,%u,%.17g,%u\n", genomes[k].case_name, k + 1,
-                        genomes[k].path, genomes[k].method, arena->start[s].name, r,
-                        (unsigned long long)jobs[j].episode.seed, jobs[j].result.steps,
-                        jobs[j].result.fitness, jobs[j].result.contact_steps);
+                const sim_episode_result_t *res = &jobs[j].result;
+                const sim_behaviour_t *b = &res->behaviour;
+                double steps = res->steps > 0 ? (double)res->steps : 1.0;
+                double nodes = res->node_executions > 0 ? (double)res->node_executions : 1.0;
+                fprintf(f, "%s,%u,%s,%s,%s,%u,%llu,%u,%.17g,%u,%.17g,%llu,%.17g,%.6f,%.3f,%.6f,%.4f,%.6f,%s,%s,%s\n",
+                        genomes[k].case_name, k + 1, genomes[k].path, genomes[k].method,
+                        arena->start[s].name, r, (unsigned long long)jobs[j].episode.seed, res->steps,
+                        res->fitness, res->contact_steps, (double)res->signal_sum_q12 / GNP_Q12_ONE / steps,
+                        (unsigned long long)res->node_executions,
+                        (double)res->reward_sum_q12 / GNP_Q12_ONE / nodes, b->band_share, b->mean_wall_mm,
+                        b->wall_passed_share, b->outer_laps, b->contact_share,
+                        sim_ir_model_name(genomes[k].model.ir), sim_score_name(jobs[j].episode.score),
+                        sim_signal_name(jobs[j].episode.signal));
             }
         }
     }
@@ -445,6 +487,9 @@ int cmd_eval(int argc, char **argv)
                 ep->start = arena->start[s].pose;
                 ep->steps = genomes[k].steps;
                 ep->noise_sigma = o.noise;
+                ep->score = genomes[k].model.score;
+                ep->signal = genomes[k].model.signal;
+                ep->behaviour = true;
                 ep->seed = run_seed(o.seed, k + 1, s, r);
                 if (visits != NULL && r == 0) {
                     ep->observer = count_visit;
@@ -455,7 +500,7 @@ int cmd_eval(int argc, char **argv)
         }
     }
 
-    pool = sim_pool_create(arena, o.threads);
+    pool = sim_pool_create(arena, genomes[0].model.ir, o.threads);
     if (pool == NULL) {
         fprintf(stderr, "gnp eval: cannot start the worker threads\n");
         goto done;

@@ -118,7 +118,7 @@ static int record_episode(const char *arena_path, const char *start_name, double
         rc = CLI_BAD_INPUT;
         goto done;
     }
-    world = sim_world_create(arena);
+    world = sim_world_create(arena, SIM_IR_DEFAULT);
     if (world == NULL) {
         fprintf(stderr, "gnp record: out of memory for the world\n");
         goto done;

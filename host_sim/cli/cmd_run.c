@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "cli/cli.h"
+#include "cli/cli_model.h"
 #include "io/io_genome.h"
 #include "sim/sim_episode.h"
 #include "sim/sim_world.h"
@@ -22,8 +23,10 @@ static void usage(FILE *out)
             "\n"
             "Run the genome's agent (learning on-line) in an arena for N steps and write\n"
             "one CSV row per step: pose, the 8 sensor values and reward it was fed, the\n"
-            "wheel speeds it chose and the reward it earned.  Prints the fitness (mean\n"
-            "reward, the paper's eq. 8) on stdout.\n"
+            "wheel speeds it chose, the score it earned and the learning signal.  Prints\n"
+            "the fitness (mean score, the paper's eq. 8) and the behaviour metrics (steps\n"
+            "5-40 mm from a wall, mean distance, wall length passed along, laps of the\n"
+            "outer wall, contacts; docs/experiments.md) on stdout.\n"
             "\n"
             "  -g, --genome FILE   genome file (docs/genome-format.md)\n"
             "  -o, --output FILE   trajectory CSV to write\n"
@@ -39,6 +42,7 @@ static void usage(FILE *out)
             "      --no-learning   run the genome's Q values without updating them\n"
             "      --method M      tsrl (default), rl (single-stage: connection 0 always)\n"
             "                      or gnp (plain GNP: sub node 0, connection 0, no learning)\n"
+            CLI_MODEL_HELP
             "  -h, --help          this text\n"
             "\n"
             "Exit status: 0 done, 1 the output could not be written, 2 bad input.\n");
@@ -51,8 +55,8 @@ static int bad(const char *flag, const char *value, const char *want)
 }
 
 static int write_csv(const char *path, const char *genome_path, const char *arena_path,
-                     const char *start_name, const sim_episode_t *ep, const sim_trace_row_t *trace,
-                     const sim_episode_result_t *res)
+                     const char *start_name, const sim_episode_t *ep, sim_ir_model_t ir,
+                     const sim_trace_row_t *trace, const sim_episode_result_t *res)
 {
     char tmp[4096];
     FILE *f;
@@ -76,17 +80,23 @@ static int write_csv(const char *path, const char *genome_path, const char *aren
             (double)ep->learn.epsilon / GNP_P15_ONE, (double)ep->learn.alpha / GNP_P15_ONE,
             (double)ep->learn.gamma / GNP_P15_ONE, ep->learn.learning ? "on" : "off",
             (unsigned)ep->learn.fixed_stages);
+    fprintf(f, "# model: ir %s, score %s, signal %s\n", sim_ir_model_name(ir), sim_score_name(ep->score),
+            sim_signal_name(ep->signal));
     fprintf(f, "# fitness: %.9f\n", res->fitness);
+    fprintf(f, "# behaviour: band_share %.6f mean_wall_mm %.3f wall_passed %.6f outer_laps %.4f "
+               "contact_share %.6f\n",
+            res->behaviour.band_share, res->behaviour.mean_wall_mm, res->behaviour.wall_passed_share,
+            res->behaviour.outer_laps, res->behaviour.contact_share);
     fprintf(f, "step,x_mm,y_mm,heading_rad,s0,s1,s2,s3,s4,s5,s6,s7,reward_in_q12,vL,vR,contact,"
-               "reward_q12,reward\n");
+               "reward_q12,reward,signal_q12\n");
     for (t = 0; t < ep->steps; t++) {
         const sim_trace_row_t *r = &trace[t];
         fprintf(f, "%u,%.6f,%.6f,%.9f", r->step, r->x, r->y, r->heading);
         for (k = 0; k < GNP_SENSORS; k++) {
             fprintf(f, ",%u", r->sensors[k]);
         }
-        fprintf(f, ",%d,%d,%d,%u,%d,%.9f\n", r->reward_in_q12, r->left, r->right, r->contact,
-                r->reward_q12, r->reward);
+        fprintf(f, ",%d,%d,%d,%u,%d,%.9f,%d\n", r->reward_in_q12, r->left, r->right, r->contact,
+                r->reward_q12, r->reward, r->signal_q12);
     }
     ok = !ferror(f);
     ok &= fclose(f) == 0;
@@ -100,7 +110,8 @@ static int write_csv(const char *path, const char *genome_path, const char *aren
 
 int cmd_run(int argc, char **argv)
 {
-    enum { OPT_START = 256, OPT_POSE, OPT_SEED, OPT_CASE, OPT_EPS, OPT_ALPHA, OPT_GAMMA, OPT_NOLEARN, OPT_METHOD };
+    enum { OPT_START = 256, OPT_POSE, OPT_SEED, OPT_CASE, OPT_EPS, OPT_ALPHA, OPT_GAMMA, OPT_NOLEARN, OPT_METHOD,
+           OPT_IR, OPT_SCORE, OPT_SIGNAL };
     static const struct option opts[] = {
         {"genome", required_argument, NULL, 'g'}, {"output", required_argument, NULL, 'o'},
         {"arena", required_argument, NULL, 'a'},  {"start", required_argument, NULL, OPT_START},
@@ -109,7 +120,8 @@ int cmd_run(int argc, char **argv)
         {"case", required_argument, NULL, OPT_CASE}, {"epsilon", required_argument, NULL, OPT_EPS},
         {"alpha", required_argument, NULL, OPT_ALPHA}, {"gamma", required_argument, NULL, OPT_GAMMA},
         {"no-learning", no_argument, NULL, OPT_NOLEARN}, {"method", required_argument, NULL, OPT_METHOD},
-        {"help", no_argument, NULL, 'h'},
+        {"ir-model", required_argument, NULL, OPT_IR}, {"score", required_argument, NULL, OPT_SCORE},
+        {"signal", required_argument, NULL, OPT_SIGNAL}, {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0},
     };
     const char *genome_path = NULL, *out_path = NULL, *arena_path = "host_sim/arenas/training.arena";
@@ -120,6 +132,7 @@ int cmd_run(int argc, char **argv)
     int learning = 1, c, rc;
     const char *method = "tsrl";
     gnp_learning_t method_learn;
+    cli_model_t flags, model;
     static sim_arena_t arena;
     static gnp_genome_t genome;
     io_genome_meta_t meta;
@@ -131,6 +144,7 @@ int cmd_run(int argc, char **argv)
     char err[1024], start_label[64];
     sim_episode_status_t st;
 
+    cli_model_init(&flags);
     optind = 1;
     opterr = 0;
     while ((c = getopt_long(argc, argv, "g:o:a:n:s:h", opts, NULL)) != -1) {
@@ -176,6 +190,14 @@ int cmd_run(int argc, char **argv)
                 return bad("--method", optarg, SIM_METHODS);
             }
             method = optarg;
+            break;
+        case OPT_IR:
+        case OPT_SCORE:
+        case OPT_SIGNAL:
+            if (cli_model_flag(&flags, "run", c == OPT_IR ? "--ir-model" : c == OPT_SCORE ? "--score" : "--signal",
+                               optarg) != 0) {
+                return CLI_BAD_INPUT;
+            }
             break;
         case 'h': usage(stdout); return CLI_OK;
         default:
@@ -225,7 +247,11 @@ int cmd_run(int argc, char **argv)
         io_genome_meta_free(&meta);
         return CLI_BAD_INPUT;
     }
+    rc = cli_model_for(&flags, meta.config, "run", genome_path, &model);
     io_genome_meta_free(&meta);
+    if (rc != 0) {
+        return CLI_BAD_INPUT;
+    }
     if (case_name == 'B') {
         ep.learn.epsilon = GNP_P15_RATIO(15, 100);
         ep.learn.alpha = GNP_P15_RATIO(70, 100);
@@ -245,8 +271,11 @@ int cmd_run(int argc, char **argv)
     ep.steps = (uint32_t)steps;
     ep.noise_sigma = sigma;
     ep.seed = seed;
+    ep.signal = model.signal;
+    ep.score = model.score;
+    ep.behaviour = true;
 
-    world = sim_world_create(&arena);
+    world = sim_world_create(&arena, model.ir);
     trace = calloc((size_t)steps, sizeof *trace);
     if (world == NULL || trace == NULL) {
         fprintf(stderr, "gnp run: out of memory\n");
@@ -268,12 +297,20 @@ int cmd_run(int argc, char **argv)
         free(trace);
         return CLI_BAD_INPUT;
     }
-    rc = write_csv(out_path, genome_path, arena_path, start_label, &ep, trace, &res) == 0 ? CLI_OK : CLI_FAILED;
+    rc = write_csv(out_path, genome_path, arena_path, start_label, &ep, model.ir, trace, &res) == 0 ? CLI_OK
+                                                                                                 : CLI_FAILED;
     if (rc == CLI_OK) {
+        const sim_behaviour_t *b = &res.behaviour;
         printf("fitness %.6f over %u steps (arena %s, start %s, seed %llu); %u steps against a wall; "
                "wrote %s\n",
                res.fitness, res.steps, arena.name, start_label, (unsigned long long)seed,
                res.contact_steps, out_path);
+        printf("behaviour: %.1f %% of steps 5-40 mm from a wall, mean distance %.1f mm, %.1f %% of the "
+               "wall length passed along, %.2f laps of the outer wall, contact in %.2f %% of steps\n",
+               100.0 * b->band_share, b->mean_wall_mm, 100.0 * b->wall_passed_share, b->outer_laps,
+               100.0 * b->contact_share);
+        printf("model: ir %s, score %s, signal %s\n", sim_ir_model_name(model.ir), sim_score_name(ep.score),
+               sim_signal_name(ep.signal));
     }
     free(trace);
     return rc;

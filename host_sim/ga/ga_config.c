@@ -31,7 +31,8 @@ static const char *const method_names[] = {"tsrl", "rl", "gnp", NULL};
 
 /* Enum settings are stored through an int pointer. */
 _Static_assert(sizeof(ga_q_inherit_t) == sizeof(int) && sizeof(ga_init_function_t) == sizeof(int) &&
-                   sizeof(ga_method_t) == sizeof(int),
+                   sizeof(ga_method_t) == sizeof(int) && sizeof(sim_signal_t) == sizeof(int) &&
+                   sizeof(sim_ir_model_t) == sizeof(int) && sizeof(sim_score_t) == sizeof(int),
                "enum settings must be int-sized");
 
 #define OFF(field) offsetof(ga_config_t, field), sizeof(((ga_config_t *)0)->field)
@@ -83,6 +84,9 @@ static const setting_t settings[] = {
     {"learning", "alpha", T_REAL, OFF(alpha), 0, 1, NULL,
      "learning rate (case A: 0.10, case B: 0.70)"},
     {"learning", "gamma", T_REAL, OFF(gamma), 0, 1, NULL, "discount rate (paper: 0.9)"},
+    {"learning", "signal", T_ENUM, OFF(signal), 0, 0, sim_signal_names,
+     "what the agent learns from: noisy (eq. 7 on its noisy readings, on board), clean (C from "
+     "the noise-free values) or median3 (C on each sensor's median of 3 readings, on board)"},
     {"episode", "steps", T_U32, OFF(steps), 1, 10000000, NULL,
      "robot steps of 100 ms per trial (paper: 1000)"},
     {"episode", "trials", T_U32, OFF(trials), 1, 1000, NULL,
@@ -90,6 +94,12 @@ static const setting_t settings[] = {
      "(paper: 1)"},
     {"episode", "sensor_noise", T_REAL, OFF(sensor_noise), 0, 1023, NULL,
      "sigma of the Gaussian noise added to each IR value (paper: 50)"},
+    {"episode", "ir_model", T_ENUM, OFF(ir_model), 0, 0, sim_ir_model_names,
+     "IR response to a wall: khepera1 (fades out by 50 mm) or khepera2 (the first model's, "
+     "100 mm); docs/simulator.md"},
+    {"episode", "score", T_ENUM, OFF(score), 0, 0, sim_score_names,
+     "what the fitness's C comes from: clean (noise-free values: where the robot is) or noisy "
+     "(the first model's)"},
     {"episode", "arena", T_STRING, OFF(arena), 0, 0, NULL, "training arena file"},
     {"episode", "start", T_STRING, OFF(start), 0, 0, NULL,
      "start pose: a name from the arena, first (its first), or random (one per trial, from "
@@ -133,6 +143,9 @@ void ga_config_default(ga_config_t *cfg)
     cfg->steps = 1000;
     cfg->trials = 1;
     cfg->sensor_noise = 50.0;
+    cfg->ir_model = SIM_IR_DEFAULT;
+    cfg->score = SIM_SCORE_CLEAN;
+    cfg->signal = SIM_SIGNAL_NOISY;
     snprintf(cfg->arena, sizeof cfg->arena, "%s", GA_DEFAULT_ARENA);
     snprintf(cfg->start, sizeof cfg->start, "%s", "first");
     cfg->impl_epsilon = 0.01;

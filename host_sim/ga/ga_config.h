@@ -27,6 +27,8 @@
 #include <stdio.h>
 
 #include "gnp/gnp_agent.h"
+#include "sim/sim_episode.h"
+#include "sim/sim_ir.h"
 
 /* What offspring inherit of their parents' Q values. */
 typedef enum {
@@ -85,10 +87,13 @@ typedef struct {
     double epsilon;
     double alpha;
     double gamma;
+    sim_signal_t signal; /* what the agent learns from (sim_episode.h) */
     /* [episode] */
     uint32_t steps;      /* robot steps per trial (paper: 1000) */
     uint32_t trials;     /* trials per evaluation; fitness is their mean */
     double sensor_noise; /* Gaussian sigma added to each IR value */
+    sim_ir_model_t ir_model; /* the IR response table (sim_ir.h) */
+    sim_score_t score;   /* what the fitness's C is computed from */
     char arena[GA_PATH_MAX];
     char start[32];      /* a start pose of the arena by name, "first" (the
                             arena's first), or "random" (drawn per trial) */

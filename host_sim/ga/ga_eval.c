@@ -69,7 +69,7 @@ ga_evaluator_t *ga_evaluator_new(const ga_config_t *cfg, uint32_t threads, bool 
     ev->jobs = calloc(ev->capacity, sizeof *ev->jobs);
     ev->agents = calloc(cfg->population, sizeof *ev->agents);
     ev->job_individual = calloc(ev->capacity, sizeof *ev->job_individual);
-    ev->pool = sim_pool_create(ev->arena, threads);
+    ev->pool = sim_pool_create(ev->arena, cfg->ir_model, threads);
     if (ev->jobs == NULL || ev->agents == NULL || ev->job_individual == NULL ||
         ev->pool == NULL) {
         snprintf(err, err_len, "out of memory or cannot start %u threads", threads);
@@ -108,6 +108,8 @@ static void make_episode(const ga_evaluator_t *ev, const gnp_genome_t *genome, u
     ep->learn = ev->learn;
     ep->steps = ev->cfg.steps;
     ep->noise_sigma = ev->cfg.sensor_noise;
+    ep->signal = ev->cfg.signal;
+    ep->score = ev->cfg.score;
     ep->seed = ga_seed_mix(ev->cfg.seed, gen, index, trial);
     if (ev->random_start) {
         /* The simulator's own pick: a seed stream apart from noise and agent. */

@@ -76,7 +76,7 @@ static int valid_name(const char *s)
     return 1;
 }
 
-double sim_segment_distance(const sim_segment_t *s, double x, double y)
+double sim_segment_nearest(const sim_segment_t *s, double x, double y, double *along)
 {
     double ex = s->bx - s->ax, ey = s->by - s->ay;
     double wx = x - s->ax, wy = y - s->ay;
@@ -86,7 +86,15 @@ double sim_segment_distance(const sim_segment_t *s, double x, double y)
     t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
     dx = wx - t * ex;
     dy = wy - t * ey;
+    if (along != NULL) {
+        *along = t;
+    }
     return sqrt(dx * dx + dy * dy);
+}
+
+double sim_segment_distance(const sim_segment_t *s, double x, double y)
+{
+    return sim_segment_nearest(s, x, y, NULL);
 }
 
 static double orient(double ax, double ay, double bx, double by, double cx, double cy)

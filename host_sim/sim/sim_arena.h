@@ -92,6 +92,10 @@ const sim_start_t *sim_arena_find_start(const sim_arena_t *arena, const char *na
 /* Distance (mm) from a point to a segment. */
 double sim_segment_distance(const sim_segment_t *s, double x, double y);
 
+/* The same, and where the nearest point lies: *along (may be NULL) = 0 at
+ * the segment's a, 1 at its b. */
+double sim_segment_nearest(const sim_segment_t *s, double x, double y, double *along);
+
 /* True when (x, y) lies inside the boundary and outside every obstacle
  * (points exactly on a wall count as either). */
 int sim_arena_contains(const sim_arena_t *arena, double x, double y);

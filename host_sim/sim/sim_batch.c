@@ -65,7 +65,7 @@ static void *worker_main(void *p)
     return NULL;
 }
 
-sim_pool_t *sim_pool_create(const sim_arena_t *arena, unsigned threads)
+sim_pool_t *sim_pool_create(const sim_arena_t *arena, sim_ir_model_t ir, unsigned threads)
 {
     sim_pool_t *pool;
     unsigned k;
@@ -93,7 +93,7 @@ sim_pool_t *sim_pool_create(const sim_arena_t *arena, unsigned threads)
     /* Worlds first, on this thread: sim_world_create fills Box2D's global
      * table before any worker runs. */
     for (k = 0; k < threads; k++) {
-        pool->worlds[k] = sim_world_create(arena);
+        pool->worlds[k] = sim_world_create(arena, ir);
         if (pool->worlds[k] == NULL) {
             sim_pool_destroy(pool);
             return NULL;
@@ -163,9 +163,9 @@ void sim_pool_destroy(sim_pool_t *pool)
     free(pool);
 }
 
-int sim_batch_run(const sim_arena_t *arena, sim_job_t *jobs, size_t n, unsigned threads)
+int sim_batch_run(const sim_arena_t *arena, sim_ir_model_t ir, sim_job_t *jobs, size_t n, unsigned threads)
 {
-    sim_pool_t *pool = sim_pool_create(arena, threads);
+    sim_pool_t *pool = sim_pool_create(arena, ir, threads);
     if (pool == NULL) {
         return -1;
     }

@@ -30,7 +30,7 @@ typedef struct sim_pool sim_pool_t;
 
 /* threads = 0: one per online CPU.  The arena must outlive the pool.
  * NULL when out of memory or a thread cannot be started. */
-sim_pool_t *sim_pool_create(const sim_arena_t *arena, unsigned threads);
+sim_pool_t *sim_pool_create(const sim_arena_t *arena, sim_ir_model_t ir, unsigned threads);
 
 unsigned sim_pool_threads(const sim_pool_t *pool);
 
@@ -41,6 +41,6 @@ void sim_pool_run(sim_pool_t *pool, sim_job_t *jobs, size_t n);
 void sim_pool_destroy(sim_pool_t *pool);
 
 /* One-shot: create a pool, run, destroy.  0, or -1 when out of memory. */
-int sim_batch_run(const sim_arena_t *arena, sim_job_t *jobs, size_t n, unsigned threads);
+int sim_batch_run(const sim_arena_t *arena, sim_ir_model_t ir, sim_job_t *jobs, size_t n, unsigned threads);
 
 #endif /* SIM_BATCH_H */

@@ -35,6 +35,51 @@ int sim_learning_method(const char *name, gnp_learning_t *learn)
     return 0;
 }
 
+const char *const sim_signal_names[] = {
+    [SIM_SIGNAL_NOISY] = "noisy", [SIM_SIGNAL_CLEAN] = "clean", [SIM_SIGNAL_MEDIAN3] = "median3", NULL};
+const char *const sim_score_names[] = {[SIM_SCORE_CLEAN] = "clean", [SIM_SCORE_NOISY] = "noisy", NULL};
+
+static int by_name(const char *const *names, const char *name)
+{
+    int k;
+    for (k = 0; names[k] != NULL; k++) {
+        if (strcmp(name, names[k]) == 0) {
+            return k;
+        }
+    }
+    return -1;
+}
+
+int sim_signal_by_name(const char *name, sim_signal_t *out)
+{
+    int k = by_name(sim_signal_names, name);
+    if (k < 0) {
+        return -1;
+    }
+    *out = (sim_signal_t)k;
+    return 0;
+}
+
+int sim_score_by_name(const char *name, sim_score_t *out)
+{
+    int k = by_name(sim_score_names, name);
+    if (k < 0) {
+        return -1;
+    }
+    *out = (sim_score_t)k;
+    return 0;
+}
+
+const char *sim_signal_name(sim_signal_t signal)
+{
+    return (unsigned)signal <= (unsigned)SIM_SIGNAL_MEDIAN3 ? sim_signal_names[signal] : "?";
+}
+
+const char *sim_score_name(sim_score_t score)
+{
+    return (unsigned)score <= (unsigned)SIM_SCORE_NOISY ? sim_score_names[score] : "?";
+}
+
 gnp_p15_t sim_p15_from_real(double x)
 {
     double r = floor(x * (double)GNP_P15_ONE + 0.5);
@@ -65,9 +110,12 @@ sim_episode_status_t sim_episode_run(sim_world_t *world, const sim_episode_t *ep
     gnp_agent_t local;
     gnp_agent_t *agent = agent_out != NULL ? agent_out : &local;
     sim_rng_t noise;
-    uint16_t s[GNP_SENSORS];
-    gnp_q12_t r_prev = 0;
-    int64_t sum = 0;
+    uint16_t s[GNP_SENSORS], clean[GNP_SENSORS], filtered[GNP_SENSORS];
+    gnp_median3_t median3;
+    sim_behaviour_acc_t *acc = NULL, acc_storage;
+    gnp_q12_t l_prev = 0;
+    int64_t sum = 0, signal_sum = 0;
+    uint64_t nodes = 0;
     uint32_t t;
     gnp_status_t st;
     sim_world_stats_t stats;
@@ -85,13 +133,24 @@ sim_episode_status_t sim_episode_run(sim_world_t *world, const sim_episode_t *ep
     if (sim_world_reset(world, ep->start) != 0) {
         return SIM_EPISODE_BAD_START;
     }
+    if (ep->behaviour) {
+        acc = &acc_storage;
+        sim_behaviour_begin(acc, sim_world_arena(world));
+    }
     sim_rng_seed(&noise, sim_episode_noise_seed(ep->seed));
-    sim_world_read_ir(world, ep->noise_sigma, &noise, s);
+    gnp_median3_init(&median3);
+    sim_world_read_ir(world, ep->noise_sigma, &noise, s, clean);
+    if (ep->signal == SIM_SIGNAL_MEDIAN3) {
+        /* The robot's filter sees every reading, the first one too. */
+        gnp_median3_push(&median3, s, filtered);
+    }
     for (t = 0; t < ep->steps; t++) {
         sim_pose_t p = sim_world_pose(world);
-        gnp_wheels_t wh = gnp_agent_step(agent, s, r_prev);
+        gnp_wheels_t wh = gnp_agent_step(agent, s, l_prev);
         bool contact = sim_world_step(world, wh.left, wh.right);
-        gnp_q12_t r;
+        const uint16_t *scored, *seen;
+        gnp_q12_t r, l;
+        nodes += agent->last_nodes;
         if (trace != NULL) {
             sim_trace_row_t *row = &trace[t];
             row->step = t;
@@ -99,28 +158,55 @@ sim_episode_status_t sim_episode_run(sim_world_t *world, const sim_episode_t *ep
             row->y = p.y;
             row->heading = p.heading;
             memcpy(row->sensors, s, sizeof s);
-            row->reward_in_q12 = r_prev;
+            row->reward_in_q12 = l_prev;
             row->left = wh.left;
             row->right = wh.right;
             row->contact = contact ? 1u : 0u;
         }
-        sim_world_read_ir(world, ep->noise_sigma, &noise, s);
-        r = gnp_reward_q12(s, wh.right, wh.left);
+        if (acc != NULL) {
+            sim_pose_t q = sim_world_pose(world);
+            sim_behaviour_add(acc, q.x, q.y, contact);
+        }
+        sim_world_read_ir(world, ep->noise_sigma, &noise, s, clean);
+        scored = ep->score == SIM_SCORE_NOISY ? s : clean;
+        r = gnp_reward_q12(scored, wh.right, wh.left);
+        switch (ep->signal) {
+        case SIM_SIGNAL_CLEAN:
+            seen = clean;
+            break;
+        case SIM_SIGNAL_MEDIAN3:
+            gnp_median3_push(&median3, s, filtered);
+            seen = filtered;
+            break;
+        default:
+            seen = s;
+            break;
+        }
+        /* The same readings give the same reward: computed once. */
+        l = seen == scored ? r : gnp_reward_q12(seen, wh.right, wh.left);
         sum += r;
+        signal_sum += l;
         if (trace != NULL) {
             trace[t].reward_q12 = r;
+            trace[t].signal_q12 = l;
             trace[t].reward = (double)r / GNP_Q12_ONE;
         }
-        r_prev = r;
+        l_prev = l;
     }
     stats = sim_world_stats(world);
     if (result != NULL) {
+        memset(result, 0, sizeof *result);
         result->reward_sum_q12 = sum;
+        result->signal_sum_q12 = signal_sum;
+        result->node_executions = nodes;
         result->steps = ep->steps;
         result->fitness = ep->steps > 0 ? (double)sum / GNP_Q12_ONE / (double)ep->steps : 0.0;
         result->contact_steps = (uint32_t)stats.contact_steps;
         result->box2d_steps = (uint32_t)stats.box2d_steps;
         result->end = sim_world_pose(world);
+        if (acc != NULL) {
+            result->behaviour = sim_behaviour_end(acc);
+        }
     }
     return SIM_EPISODE_OK;
 }

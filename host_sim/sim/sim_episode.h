@@ -4,24 +4,32 @@
  * the implementation-phase evaluation, the benchmark and the firmware trace
  * recorder all call this, so they all see the same timing and reward.
  *
- * Timing of step t = 0 .. N-1 (reward of eq. (7) by the core's own
- * gnp_reward_q12(), docs/simulator.md):
+ * Timing of step t = 0 .. N-1 (eq. (7) by the core's own gnp_reward_q12(),
+ * docs/simulator.md):
  *
  *   s(0) = read_ir()                                 at the start pose
- *   step t:  (vR, vL)(t) = gnp_agent_step(agent, s(t), r(t-1))   r(-1) = 0
+ *   step t:  (vR, vL)(t) = gnp_agent_step(agent, s(t), l(t-1))   l(-1) = 0
  *            move the robot 100 ms with vL(t), vR(t)
  *            s(t+1) = read_ir()           (with noise: what the robot sees)
- *            r(t) = gnp_reward_q12(s(t+1), vR(t), vL(t))
+ *            c(t+1) = the same values without noise (where it really is)
+ *            r(t) = gnp_reward_q12(c(t+1), vR(t), vL(t))      the score
+ *            l(t) = eq. (7) on what ep->signal names           the learning signal
  *   fitness = (r(0) + ... + r(N-1)) / N / 4096     (eq. (8), a real number)
  *
- * r(t) uses the sensors after the move, so a robot computes it on board at
- * the start of step t+1 from the values it reads anyway, and the agent
- * learns from exactly what it would compute itself.
+ * Two uses of eq. (7) (DESIGN.md, "Score vs learning signal"): the score
+ * r(t), which the GA selects on and every report averages, describes where
+ * the robot is, so its C comes from the noise-free values; the learning
+ * signal l(t) is what the robot can compute on board at the start of step
+ * t+1 from the values it reads anyway (SIM_SIGNAL_NOISY, the default), or
+ * a variant the study compares.  SIM_SCORE_NOISY gives the first model,
+ * where the score was the noisy reward too.  The agent always sees the
+ * noisy readings s(t).
  *
  * Seeds: one 64-bit episode seed gives the noise PRNG (sim_rng_t, stream 0)
  * and the agent's 32-bit PRNG seed (stream 1) through sim_seed_derive(), so
- * an episode is a pure function of (world's arena, genome, learning, start,
- * steps, sigma, seed), whatever thread runs it and whatever ran before.
+ * an episode is a pure function of (world's arena and IR model, genome,
+ * learning, signal, score, start, steps, sigma, seed), whatever thread runs
+ * it and whatever ran before.
  */
 #ifndef SIM_EPISODE_H
 #define SIM_EPISODE_H
@@ -30,7 +38,34 @@
 
 #include "gnp/gnp_agent.h"
 #include "gnp/gnp_genome.h"
+#include "sim/sim_behaviour.h"
 #include "sim/sim_world.h"
+
+/* What the agent learns from (l(t) above). */
+typedef enum {
+    SIM_SIGNAL_NOISY = 0,   /* eq. (7) on the noisy readings: a robot's raw values */
+    SIM_SIGNAL_CLEAN = 1,   /* eq. (7) with C from the noise-free values (no robot has them) */
+    SIM_SIGNAL_MEDIAN3 = 2  /* C on each sensor's median of its last 3 readings
+                               (gnp_median3_push: on board) */
+} sim_signal_t;
+#define SIM_SIGNALS "noisy, clean or median3"
+
+/* What the score's C is computed from (r(t) above). */
+typedef enum {
+    SIM_SCORE_CLEAN = 0, /* noise-free values: where the robot is (default) */
+    SIM_SCORE_NOISY = 1  /* the noisy readings: the first model's score */
+} sim_score_t;
+#define SIM_SCORES "clean or noisy"
+
+/* The names settings and flags use, by value; NULL-terminated. */
+extern const char *const sim_signal_names[];
+extern const char *const sim_score_names[];
+
+/* By name, as settings and flags spell them: 0, or -1 (out untouched). */
+int sim_signal_by_name(const char *name, sim_signal_t *out);
+int sim_score_by_name(const char *name, sim_score_t *out);
+const char *sim_signal_name(sim_signal_t signal);
+const char *sim_score_name(sim_score_t score);
 
 /* What to run.  Fill with sim_episode_default() and change what you need. */
 typedef struct {
@@ -39,6 +74,9 @@ typedef struct {
     sim_pose_t start;
     uint32_t steps;     /* N */
     double noise_sigma; /* sensor noise, value units (paper: 50 in training) */
+    sim_signal_t signal; /* default SIM_SIGNAL_NOISY */
+    sim_score_t score;   /* default SIM_SCORE_CLEAN */
+    bool behaviour;      /* measure the behaviour metrics (result->behaviour) */
     uint64_t seed;
     /* Optional: every node the agent executes is reported here
      * (gnp_agent_observe), e.g. to count visits.  NULL by default.  With
@@ -83,16 +121,20 @@ typedef struct {
     uint32_t step;                 /* t */
     double x, y, heading;          /* pose when s(t) was read (mm, mm, rad) */
     uint16_t sensors[GNP_SENSORS]; /* s(t) as fed to gnp_agent_step() */
-    int16_t reward_in_q12;         /* r(t-1) as fed (0 at t = 0) */
+    int16_t reward_in_q12;         /* l(t-1) as fed (0 at t = 0) */
     int8_t left, right;            /* vL(t), vR(t) returned */
     uint8_t contact;               /* 1 when a wall changed this step's motion */
-    int16_t reward_q12;            /* r(t), Q3.12 */
+    int16_t reward_q12;            /* r(t), the score, Q3.12 */
+    int16_t signal_q12;            /* l(t), the learning signal, Q3.12 */
     double reward;                 /* r(t) / 4096 */
 } sim_trace_row_t;
 
 typedef struct {
     double fitness;            /* mean r(t), in [-1, 1] */
     int64_t reward_sum_q12;    /* sum of r(t), Q3.12 */
+    int64_t signal_sum_q12;    /* sum of l(t), Q3.12 */
+    uint64_t node_executions;  /* nodes the agent executed (for rewards per node execution) */
+    sim_behaviour_t behaviour; /* when ep->behaviour, else zero */
     uint32_t steps;
     uint32_t contact_steps;    /* steps where a wall changed the motion */
     uint32_t box2d_steps;      /* steps that needed Box2D */

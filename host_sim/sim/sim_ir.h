@@ -1,12 +1,25 @@
 /*
- * sim_ir.h - the Khepera IR proximity sensor model: response table, cone of
+ * sim_ir.h - the Khepera IR proximity sensor model: response tables, cone of
  * rays, noise and quantisation.
  *
- * Response to a white wall (Khepera II manual, DESIGN.md), distance from the
- * sensor in mm -> value, linearly interpolated between the points:
+ * Response to a white wall, distance from the sensor in mm -> value,
+ * linearly interpolated between the points (docs/simulator.md, "IR
+ * response", gives the sources and why Khepera I is the default):
  *
- *   <=8 1023   10 1000   20 450   30 275   40 190   50 150
- *    60 125    70 110    80 100   90  90  100  80   beyond 100 mm: 0
+ *   khepera1 (default): the Khepera I, whose simulators (Michel's Khepera
+ *   Simulator, KiKS) cast their rays 50 mm.  The Khepera II points below
+ *   at half the distance up to 40 mm, then a linear fade to 0 at 50 mm:
+ *
+ *     <=4 1023    5 1000   10 450   15 275   20 190   25 150
+ *      30 125    35  110   40 100   45  50   50   0   beyond: 0
+ *
+ *   so the paper's thresholds of C (one sensor above 100, none at 1000)
+ *   mean "a sensor 5 to 40 mm from a wall".
+ *
+ *   khepera2: the table first used, read as the Khepera II manual's:
+ *
+ *     <=8 1023   10 1000   20 450   30 275   40 190   50 150
+ *      60 125    70  110   80 100   90  90  100  80   beyond 100 mm: 0
  *
  * A sensor is SIM_IR_RAYS rays spread evenly over +-SIM_IR_HALF_CONE around
  * its axis, with Gaussian weights (sigma = SIM_IR_WEIGHT_SIGMA, normalised to
@@ -31,16 +44,31 @@
 #endif
 #define SIM_IR_HALF_CONE (20.0 * 3.14159265358979323846 / 180.0) /* rad */
 #define SIM_IR_WEIGHT_SIGMA (15.0 * 3.14159265358979323846 / 180.0) /* rad */
-#define SIM_IR_REACH_MM 100.0
+
+/* The response tables (the numbers above). */
+typedef enum { SIM_IR_KHEPERA1 = 0, SIM_IR_KHEPERA2 = 1 } sim_ir_model_t;
+#define SIM_IR_DEFAULT SIM_IR_KHEPERA1
+#define SIM_IR_MODELS "khepera1 or khepera2"
+
+/* The names settings and flags use, by value; NULL-terminated. */
+extern const char *const sim_ir_model_names[];
+
+/* By name as settings and flags spell them ("khepera1", "khepera2"):
+ * 0, or -1 for an unknown name (*model untouched). */
+int sim_ir_model_by_name(const char *name, sim_ir_model_t *model);
+const char *sim_ir_model_name(sim_ir_model_t model);
+
+/* Beyond this distance from the sensor the model reads 0 (mm). */
+double sim_ir_reach_mm(sim_ir_model_t model);
 
 #if SIM_IR_RAYS < 1 || SIM_IR_RAYS > 15
 #error "SIM_IR_RAYS must be 1..15"
 #endif
 
-/* The response table at distance d (mm from the sensor along its axis);
- * d <= 8 gives 1023 (also for d < 0: the sensor touches or is pressed into
- * a wall), d > SIM_IR_REACH_MM gives 0. */
-double sim_ir_response(double distance_mm);
+/* The response of model at distance d (mm from the sensor along its axis):
+ * 1023 at and below the table's first point (also for d < 0: the sensor
+ * touches or is pressed into a wall), 0 beyond sim_ir_reach_mm(). */
+double sim_ir_response(sim_ir_model_t model, double distance_mm);
 
 /* The rays of one sensor: angle off the axis (rad) and weight (sum 1). */
 typedef struct {

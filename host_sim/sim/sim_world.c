@@ -48,6 +48,7 @@ typedef struct {
 
 struct sim_world {
     const sim_arena_t *arena;
+    sim_ir_model_t ir;
     sim_b2_t *b2;
     uint32_t n_seg;
     seg_t *seg;
@@ -180,7 +181,7 @@ static void build_rays(sim_world_t *w, double *reach)
             r->dy = sin(a);
             r->cosa = cos(rays[j].angle);
             r->weight = rays[j].weight;
-            r->tmax = RAY_BACK_MM + SIM_IR_REACH_MM / r->cosa;
+            r->tmax = RAY_BACK_MM + sim_ir_reach_mm(w->ir) / r->cosa;
             w->fan_reach = fmax(w->fan_reach, r->tmax - RAY_BACK_MM);
             w->sense_reach = fmax(w->sense_reach, hypot(m->x, m->y) + r->tmax - RAY_BACK_MM);
         }
@@ -191,7 +192,7 @@ static void build_rays(sim_world_t *w, double *reach)
     *reach = fmax(*reach, w->sense_reach);
 }
 
-sim_world_t *sim_world_create(const sim_arena_t *arena)
+sim_world_t *sim_world_create(const sim_arena_t *arena, sim_ir_model_t ir)
 {
     sim_world_t *w = calloc(1, sizeof *w);
     double reach;
@@ -201,6 +202,7 @@ sim_world_t *sim_world_create(const sim_arena_t *arena)
         return NULL;
     }
     w->arena = arena;
+    w->ir = ir;
     w->n_seg = arena->n_segments;
     w->seg = calloc(w->n_seg + 1u, sizeof *w->seg);
     w->all = calloc(w->n_seg + 1u, sizeof *w->all);
@@ -428,7 +430,7 @@ void sim_world_sense(const sim_world_t *w, double value[GNP_SENSORS])
                 best = tn / den;
             }
             if (best < ray->tmax) {
-                v += ray->weight * sim_ir_response((best - RAY_BACK_MM) * ray->cosa);
+                v += ray->weight * sim_ir_response(w->ir, (best - RAY_BACK_MM) * ray->cosa);
             }
         }
         value[i] = v;
@@ -438,13 +440,19 @@ void sim_world_sense(const sim_world_t *w, double value[GNP_SENSORS])
     }
 }
 
-void sim_world_read_ir(const sim_world_t *w, double sigma, sim_rng_t *rng, uint16_t out[GNP_SENSORS])
+void sim_world_read_ir(const sim_world_t *w, double sigma, sim_rng_t *rng, uint16_t out[GNP_SENSORS],
+                       uint16_t clean[GNP_SENSORS])
 {
     double v[GNP_SENSORS];
     int i;
     sim_world_sense(w, v);
     for (i = 0; i < GNP_SENSORS; i++) {
         out[i] = sim_ir_quantise(v[i], sigma, rng);
+    }
+    if (clean != NULL) {
+        for (i = 0; i < GNP_SENSORS; i++) {
+            clean[i] = sigma > 0.0 ? sim_ir_quantise(v[i], 0.0, NULL) : out[i];
+        }
     }
 }
 

@@ -34,6 +34,7 @@
 
 #include "gnp/gnp_config.h"
 #include "sim/sim_arena.h"
+#include "sim/sim_ir.h"
 #include "sim/sim_rng.h"
 #include "sim/sim_robot.h"
 
@@ -52,8 +53,9 @@ typedef struct {
     uint64_t contact_steps; /* steps where a wall changed the motion */
 } sim_world_stats_t;
 
-/* NULL when out of memory. */
-sim_world_t *sim_world_create(const sim_arena_t *arena);
+/* A world of arena whose robot's IR sensors respond as ir (sim_ir.h).
+ * NULL when out of memory. */
+sim_world_t *sim_world_create(const sim_arena_t *arena, sim_ir_model_t ir);
 void sim_world_destroy(sim_world_t *world);
 
 const sim_arena_t *sim_world_arena(const sim_world_t *world);
@@ -73,9 +75,11 @@ bool sim_world_step(sim_world_t *world, int left, int right);
 void sim_world_sense(const sim_world_t *world, double value[GNP_SENSORS]);
 
 /* The 8 integers the controller reads: sim_world_sense(), then
- * sim_ir_quantise() with sigma and rng, sensor 0 first. */
+ * sim_ir_quantise() with sigma and rng, sensor 0 first.  clean (may be
+ * NULL) receives the same values quantised without noise: where the robot
+ * really is, for the score (sim_episode.h). */
 void sim_world_read_ir(const sim_world_t *world, double sigma, sim_rng_t *rng,
-                       uint16_t out[GNP_SENSORS]);
+                       uint16_t out[GNP_SENSORS], uint16_t clean[GNP_SENSORS]);
 
 sim_world_stats_t sim_world_stats(const sim_world_t *world);
 

@@ -31,4 +31,26 @@ bool gnp_reward_near_wall(const uint16_t sensors[GNP_SENSORS]);
 /* r(t) in Q3.12, in [-1, 1].  Speeds outside -10..10 are clamped. */
 gnp_q12_t gnp_reward_q12(const uint16_t sensors[GNP_SENSORS], int right, int left);
 
+/*
+ * An on-board filter for the readings C is judged on: each sensor's median
+ * of its last three readings.  With Gaussian noise of sigma 50 on 8 sensors
+ * and no wall in range, one raw reading above 100 (C = 1 by noise alone)
+ * happens in about 17 % of steps; the median of three has a spread of
+ * about 0.67 sigma and lets that happen in about 1 % (docs/algorithm.md).
+ * It costs 32 bytes of state and a few comparisons per sensor, and lags a
+ * true change by one step (the robot moves at most 8 mm in a step).
+ *
+ * The caller owns the state: gnp_median3_init(), then once per step
+ * gnp_median3_push() with the step's readings; out receives the medians
+ * (the readings themselves for the first push, the lower of two for the
+ * second).
+ */
+typedef struct {
+    uint16_t older[GNP_SENSORS], old[GNP_SENSORS];
+    uint8_t count; /* readings pushed so far, up to 2 */
+} gnp_median3_t;
+
+void gnp_median3_init(gnp_median3_t *f);
+void gnp_median3_push(gnp_median3_t *f, const uint16_t in[GNP_SENSORS], uint16_t out[GNP_SENSORS]);
+
 #endif /* GNP_REWARD_H */
