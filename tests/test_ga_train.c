@@ -248,6 +248,85 @@ static void test_elite_never_gets_worse_and_remeasures_exactly(void **state)
     ga_evaluator_free(e);
 }
 
+/* ga.elite_reeval: each generation the elite runs its next trial (a fresh
+ * seed of its own family) and its fitness is the mean of all its trials;
+ * re-measuring gives that mean exactly; newborns are untouched by it, and
+ * a run with it still resumes and threads to the same result. */
+static void test_elite_reeval_averages_its_trials(void **state)
+{
+    ga_config_t cfg;
+    ga_population_t pop;
+    ga_evaluator_t *e;
+    char err[GA_ERR_LEN];
+    uint64_t trials, steps;
+    double first, again, sum;
+    uint32_t gen;
+    (void)state;
+    tiny_config(&cfg);
+    cfg.elite_reeval = true;
+    random_population(&pop, &cfg);
+    e = ga_evaluator_new(&cfg, 2, NULL, err, sizeof err);
+    assert_non_null(e);
+    assert_int_equal(ga_evaluate_population(e, &pop, 0, &trials, &steps, err, sizeof err), 0);
+    assert_int_equal(trials, cfg.population);
+    assert_int_equal(pop.ind[3].trials, 1);
+    first = pop.ind[3].fitness;
+    sum = first;
+    /* Make individual 3 the elite of the next generations: it is evaluated,
+     * so only its next trial runs. */
+    pop.ind[3].origin = GA_ORIGIN_ELITE;
+    for (gen = 1; gen <= 3; gen++) {
+        double f;
+        assert_int_equal(ga_evaluate_population(e, &pop, gen, &trials, &steps, err, sizeof err), 0);
+        assert_int_equal(trials, 1);
+        assert_int_equal(pop.ind[3].trials, gen + 1);
+        assert_int_equal(pop.ind[3].eval_gen, 0); /* its seeds stay its own */
+        f = pop.ind[3].fitness_sum - sum; /* the new trial's fitness */
+        sum = pop.ind[3].fitness_sum;
+        assert_true(pop.ind[3].fitness == sum / (double)(gen + 1));
+        assert_true(f >= -1.0 && f <= 1.0);
+    }
+    /* Different seeds: not all four trials scored the same (a random genome
+     * in a noisy arena), and the mean is what re-measuring gives. */
+    assert_true(pop.ind[3].fitness != first || sum != 4.0 * first);
+    assert_int_equal(ga_remeasure(e, &pop.ind[3], &again, err, sizeof err), 0);
+    assert_true(again == pop.ind[3].fitness);
+    /* Off: the elite is not run again. */
+    ga_evaluator_free(e);
+    cfg.elite_reeval = false;
+    e = ga_evaluator_new(&cfg, 1, NULL, err, sizeof err);
+    assert_non_null(e);
+    assert_int_equal(ga_evaluate_population(e, &pop, 4, &trials, &steps, err, sizeof err), 0);
+    assert_int_equal(trials, 0);
+    assert_int_equal(pop.ind[3].trials, 4);
+    ga_evaluator_free(e);
+    ga_population_free(&pop);
+}
+
+/* A whole run with ga.elite_reeval resumes to the same result. */
+static void test_elite_reeval_run_resumes(void **state)
+{
+    ga_config_t cfg;
+    char a[256], b[256];
+    char *la, *lb;
+    (void)state;
+    tiny_config(&cfg);
+    cfg.elite_reeval = true;
+    cfg.generations = 6;
+    run_dir(a, sizeof a, "reeval-whole");
+    train_ok(&cfg, a, 1, false);
+    cfg.generations = 3;
+    run_dir(b, sizeof b, "reeval-parts");
+    train_ok(&cfg, b, 2, false);
+    cfg.generations = 6;
+    train_ok(&cfg, b, 2, true);
+    la = deterministic_log(a);
+    lb = deterministic_log(b);
+    assert_string_equal(la, lb);
+    free(la);
+    free(lb);
+}
+
 /* 1 thread and 2 threads: the same log and the same best genome; a run of
  * 3 generations extended to 6 equals a run of 6. */
 static void test_threads_and_extension_give_the_same_run(void **state)
@@ -337,6 +416,8 @@ int main(void)
         cmocka_unit_test(test_threads_give_identical_evaluations),
         cmocka_unit_test(test_method_gnp_does_not_learn),
         cmocka_unit_test(test_elite_never_gets_worse_and_remeasures_exactly),
+        cmocka_unit_test(test_elite_reeval_averages_its_trials),
+        cmocka_unit_test(test_elite_reeval_run_resumes),
         cmocka_unit_test(test_threads_and_extension_give_the_same_run),
         cmocka_unit_test(test_bad_input_writes_nothing),
     };

@@ -8,7 +8,7 @@
 #include "io/io_file.h"
 
 #define MAGIC "GNPCKPT"
-#define VERSION 1u
+#define VERSION 2u /* 2: ga_individual_t has trials and fitness_sum */
 #define N_SIZES 6
 
 static uint64_t fnv1a(uint64_t h, const void *data, size_t len)

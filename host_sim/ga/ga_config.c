@@ -77,6 +77,9 @@ static const setting_t settings[] = {
      "random: each sub node draws one"},
     {"ga", "mutate_function", T_BOOL, OFF(mutate_function), 0, 0, NULL,
      "may mutation change a sub node's function ID (within its node kind)"},
+    {"ga", "elite_reeval", T_BOOL, OFF(elite_reeval), 0, 0, NULL,
+     "re-evaluate the elite every generation with a fresh seed, its fitness the mean of its "
+     "trials so far (paper: no, the elite keeps its first fitness)"},
     {"learning", "method", T_ENUM, OFF(method), 0, 0, method_names,
      "tsrl: two-stage Sarsa; rl: sub nodes only (GNP-RL); gnp: no learning"},
     {"learning", "epsilon", T_REAL, OFF(epsilon), 0, 1, NULL,
@@ -136,6 +139,7 @@ void ga_config_default(ga_config_t *cfg)
     cfg->q_inherit = GA_Q_LAMARCKIAN;
     cfg->init_function = GA_INIT_PER_NODE;
     cfg->mutate_function = true;
+    cfg->elite_reeval = false;
     cfg->method = GA_METHOD_TSRL;
     cfg->epsilon = 0.01;
     cfg->alpha = 0.10;

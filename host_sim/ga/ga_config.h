@@ -82,6 +82,7 @@ typedef struct {
     ga_q_inherit_t q_inherit;
     ga_init_function_t init_function;
     bool mutate_function; /* may mutation change a sub node's function ID */
+    bool elite_reeval;    /* the elite runs one more trial every generation */
     /* [learning] (training phase) */
     ga_method_t method;
     double epsilon;

@@ -152,10 +152,22 @@ int ga_evaluate_population(ga_evaluator_t *ev, ga_population_t *pop, uint32_t ge
     for (k = 0; k < pop->size; k++) {
         ga_individual_t *ind = &pop->ind[k];
         if (ind->evaluated) {
+            /* The elite's next trial, from its own seed family.  (The
+             * capacity holds: an evaluated individual adds one job where a
+             * newborn adds episode.trials.) */
+            if (ev->cfg.elite_reeval && ind->origin == GA_ORIGIN_ELITE) {
+                sim_job_t *job = &ev->jobs[n];
+                memset(job, 0, sizeof *job);
+                make_episode(ev, &ind->genome, ind->eval_gen, ind->eval_index, ind->trials, &job->episode);
+                ev->job_individual[n] = k;
+                n++;
+            }
             continue;
         }
         ind->eval_gen = gen;
         ind->eval_index = k;
+        ind->trials = 0;
+        ind->fitness_sum = 0.0;
         for (t = 0; t < ev->cfg.trials; t++) {
             sim_job_t *job = &ev->jobs[n];
             memset(job, 0, sizeof *job);
@@ -178,14 +190,14 @@ int ga_evaluate_population(ga_evaluator_t *ev, ga_population_t *pop, uint32_t ge
         }
         *steps += job->result.steps;
         if (job->agent != NULL) {
-            ind->fitness = 0.0;
             ind->learned = ind->genome;
             gnp_agent_store_q(job->agent, &ind->learned);
             ind->learned.checksum = gnp_genome_checksum(&ind->learned);
         }
-        ind->fitness += job->result.fitness;
+        ind->fitness_sum += job->result.fitness;
+        ind->trials++;
         if (j + 1 == n || ev->job_individual[j + 1] != ev->job_individual[j]) {
-            ind->fitness /= (double)ev->cfg.trials;
+            ind->fitness = ind->fitness_sum / (double)ind->trials;
             ind->evaluated = 1;
         }
     }
@@ -197,7 +209,7 @@ int ga_remeasure(ga_evaluator_t *ev, const ga_individual_t *ind, double *fitness
 {
     uint32_t t;
     double sum = 0.0;
-    for (t = 0; t < ev->cfg.trials; t++) {
+    for (t = 0; t < ind->trials; t++) {
         sim_job_t job;
         memset(&job, 0, sizeof job);
         make_episode(ev, &ind->genome, ind->eval_gen, ind->eval_index, t, &job.episode);
@@ -207,6 +219,6 @@ int ga_remeasure(ga_evaluator_t *ev, const ga_individual_t *ind, double *fitness
         }
         sum += job.result.fitness;
     }
-    *fitness = sum / (double)ev->cfg.trials;
+    *fitness = ind->trials > 0 ? sum / (double)ind->trials : 0.0;
     return 0;
 }

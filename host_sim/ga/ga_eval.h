@@ -8,9 +8,10 @@
  * is the same whatever the number of threads.
  *
  * Each trial starts from the individual's born genome; fitness is the mean
- * over its trials of the mean reward per step (paper, eq. 8); the learned
+ * over its trials of the mean score per step (paper, eq. 8); the learned
  * genome is the born one with the Q values the agent ended trial 0 with
- * (gnp_agent_store_q).
+ * (gnp_agent_store_q).  With ga.elite_reeval the elite (carried over,
+ * already evaluated) runs its next trial too (ga_population.h).
  *
  * Jobs run on the simulator's batch evaluator (host_sim/sim), T threads.
  */
@@ -44,8 +45,9 @@ uint32_t ga_evaluator_threads(const ga_evaluator_t *ev);
 int ga_evaluate_population(ga_evaluator_t *ev, ga_population_t *pop, uint32_t gen,
                            uint64_t *trials, uint64_t *steps, char *err, size_t err_len);
 
-/* Re-run one individual's trials with its recorded seeds (eval_gen,
- * eval_index) from its born genome: the fitness it was given, exactly. */
+/* Re-run one individual's trials 0 .. trials-1 with its recorded seeds
+ * (eval_gen, eval_index) from its born genome: the fitness it was given,
+ * exactly. */
 int ga_remeasure(ga_evaluator_t *ev, const ga_individual_t *ind, double *fitness, char *err,
                  size_t err_len);
 

@@ -88,6 +88,8 @@ static const gnp_genome_t *parent_genome(const ga_individual_t *ind, ga_q_inheri
 static void newborn(ga_individual_t *ind, ga_origin_t origin)
 {
     ind->fitness = 0.0;
+    ind->fitness_sum = 0.0;
+    ind->trials = 0;
     ind->evaluated = 0;
     ind->origin = origin;
     ind->eval_gen = 0;

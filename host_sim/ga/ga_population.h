@@ -10,12 +10,16 @@
  * the Q values learned in their trial (ga.q_inherit = lamarckian) or with
  * Q = 0 (reset).
  *
- * Noisy fitness and the elite: an individual is evaluated once, in the
- * generation it is born, with the seed ga_seed_mix(run seed, that
- * generation, its index then, trial).  The elite carries that fitness into
- * the next generation and is not re-evaluated, so the best fitness in the
- * log never decreases; re-running the elite's born genome with its recorded
- * seed gives the recorded fitness exactly (tests/test_ga_train.c checks).
+ * Noisy fitness and the elite: an individual is evaluated in the generation
+ * it is born, episode.trials trials, trial t with the seed ga_seed_mix(run
+ * seed, that generation, its index then, t).  By default (the paper's) the
+ * elite carries that fitness into the next generation and is not
+ * re-evaluated, so the best fitness in the log never decreases.  With
+ * ga.elite_reeval, each generation the elite runs one more trial, t = the
+ * trials it has run so far (a fresh seed of the same family), and its
+ * fitness becomes the mean of all its trials: a lucky draw is averaged
+ * away.  Either way re-running the born genome's trials 0 .. trials-1
+ * gives the recorded fitness exactly (tests/test_ga_train.c checks).
  */
 #ifndef GA_POPULATION_H
 #define GA_POPULATION_H
@@ -39,6 +43,8 @@ typedef struct {
     gnp_genome_t genome;  /* as born: what its trial starts from */
     gnp_genome_t learned; /* after its trial: the genome with the learned Q values */
     double fitness;       /* mean reward of its trial(s), valid if evaluated */
+    double fitness_sum;   /* sum over its trials (fitness = fitness_sum / trials) */
+    uint32_t trials;      /* trials run so far */
     uint32_t evaluated;   /* 1 once fitness and learned are set */
     uint32_t origin;      /* ga_origin_t */
     uint32_t eval_gen;    /* generation and index it was evaluated at: */
