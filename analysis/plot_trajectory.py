@@ -23,9 +23,29 @@ class BadInput(Exception):
     pass
 
 
+CIRCLE_SEGMENTS, CIRCLE_MIN_SEGMENTS, CIRCLE_MAX_SEGMENTS = 16, 8, 64  # sim_arena.h
+
+
+def circle_points(fields):
+    """`circle x y r [n]` as the loader builds it: the regular n-gon
+    inscribed in the circle, vertex k at angle 2 pi k / n, closed."""
+    if len(fields) not in (3, 4):
+        raise ValueError("circle: expected 'circle x y r [n]'")
+    x, y, r = (float(t) for t in fields[:3])
+    n = CIRCLE_SEGMENTS if len(fields) == 3 else float(fields[3])
+    if not r > 0 or n != int(n) or not CIRCLE_MIN_SEGMENTS <= n <= CIRCLE_MAX_SEGMENTS:
+        raise ValueError(f"circle: needs r > 0 and n a whole number in "
+                         f"{CIRCLE_MIN_SEGMENTS}..{CIRCLE_MAX_SEGMENTS}")
+    n = int(n)
+    pts = [(x + r * math.cos(2 * math.pi * k / n), y + r * math.sin(2 * math.pi * k / n))
+           for k in range(n)]
+    return pts + [pts[0]]
+
+
 def read_arena(path):
-    """Walls as lists of (x, y) points (closed polygons repeat their first
-    point) and start poses (name, x, y, heading_deg), from the arena format of
+    """Walls as (kind, points) with kind boundary, obstacle, circle or wall
+    (closed polygons repeat their first point; a circle is the polygon the
+    simulator uses) and start poses (name, x, y, heading_deg), from the arena format of
     host_sim/sim/sim_arena.h.  The C loader is the strict checker; this reads
     files it accepted, and still names the line of anything it cannot use."""
     walls, starts, name = [], [], path
@@ -48,11 +68,13 @@ def read_arena(path):
                 if tok[0] != "wall":
                     pts.append(pts[0])
                 walls.append((tok[0], pts))
+            elif tok[0] == "circle":
+                walls.append(("circle", circle_points(tok[1:])))
             elif tok[0] == "start":
                 starts.append((tok[1], float(tok[2]), float(tok[3]), float(tok[4])))
             else:
                 raise ValueError(f"unknown item '{tok[0]}'")
-        except (ValueError, IndexError) as e:
+        except (ValueError, IndexError, OverflowError) as e:
             raise BadInput(f"{path}:{n}: {e}")
     if not walls:
         raise BadInput(f"{path}: no walls")

@@ -72,6 +72,15 @@ static const bad_case_t bad_cases[] = {
     {"nul_byte.arena", 3, "NUL byte"},
     {"trailing_field.arena", 1, "unsupported format"},
     {"too_wide.arena", 4, "the walls span 20000 x 500 mm; at most 10000 mm each way"},
+    {"circle_fields.arena", 3, "circle: expected 'circle x y r [n]', got 2 fields"},
+    {"circle_radius.arena", 4, "circle: radius '-20' is not a number above 0"},
+    {"circle_segments.arena", 4, "circle: segment count '4' is not a whole number in 8..64"},
+    {"circle_tiny.arena", 3, "circle: radius 0.5 mm with 8 segments gives sides of 0.383 mm"},
+    {"circle_crossing.arena", 5, "crosses or overlaps a segment of line 2"},
+    {"circle_outside.arena", 5, "obstacle or circle lies outside the boundary of line 2"},
+    {"wall_outside.arena", 3, "wall lies outside the boundary of line 2"},
+    {"start_in_circle.arena", 5, "start 'b' (300, 300) is outside the boundary or inside an obstacle"},
+    {"start_on_circle.arena", 6, "start 'b': the robot (radius 27.5 mm) would overlap the wall of line 3"},
 };
 
 static void test_bad_files_name_their_line(void **state)
@@ -95,6 +104,103 @@ static void test_bad_files_name_their_line(void **state)
         assert_int_equal(arena.n_starts, 0);
         assert_int_equal(arena.n_polys, 0);
     }
+}
+
+/* circle x y r [n]: the inscribed regular n-gon, vertex k at angle 2 pi k / n,
+ * an ordinary closed obstacle once loaded. */
+static void test_circle_vertices(void **state)
+{
+    const double pi = 3.14159265358979323846;
+    char err[512] = "";
+    const char *t = "gnp-arena 1\n"
+                    "boundary 0 0 600 0 600 400 0 400\n"
+                    "circle 200 200 50       # default: 16 sides\n"
+                    "circle 450 200 30 8\n"
+                    "start a 100 60 0\n";
+    unsigned k;
+    (void)state;
+    if (sim_arena_parse(&arena, t, strlen(t), "mem", err, sizeof err) != 0) {
+        fail_msg("%s", err);
+    }
+    assert_int_equal(SIM_ARENA_CIRCLE_SEGMENTS, 16);
+    assert_int_equal(arena.n_polys, 3);
+    assert_int_equal(arena.poly[1].kind, SIM_POLY_OBSTACLE);
+    assert_int_equal(arena.poly[1].count, 16);
+    assert_int_equal(arena.poly[1].line, 3);
+    assert_int_equal(arena.poly[2].count, 8);
+    assert_int_equal(arena.n_segments, 4 + 16 + 8);
+    for (k = 0; k < 16; k++) {
+        const sim_segment_t *s = &arena.segment[arena.poly[1].first + k];
+        const sim_segment_t *next = &arena.segment[arena.poly[1].first + (k + 1) % 16];
+        double th = 2.0 * pi * k / 16.0;
+        assert_true(fabs(s->ax - (200.0 + 50.0 * cos(th))) < 1e-9);
+        assert_true(fabs(s->ay - (200.0 + 50.0 * sin(th))) < 1e-9);
+        /* Closed, and each vertex shared exactly by its two segments. */
+        assert_true(s->bx == next->ax && s->by == next->ay);
+        assert_int_equal(s->line, 3);
+    }
+    assert_true(fabs(arena.segment[arena.poly[1].first].ax - 250.0) < 1e-12);
+    assert_true(fabs(arena.segment[arena.poly[1].first + 4].ay - 250.0) < 1e-12);
+    assert_true(fabs(arena.segment[arena.poly[2].first + 2].ax - 450.0) < 1e-12);
+    assert_true(fabs(arena.segment[arena.poly[2].first + 2].ay - 230.0) < 1e-12);
+    /* Inside the polygon is outside the free space; a face lies
+     * r cos(pi / 16) = 49.04 mm from the centre (inscribed, not the circle). */
+    assert_false(sim_arena_contains(&arena, 200, 200));
+    assert_false(sim_arena_contains(&arena, 200 + 49.0 * cos(pi / 16), 200 + 49.0 * sin(pi / 16)));
+    assert_true(sim_arena_contains(&arena, 200 + 49.5 * cos(pi / 16), 200 + 49.5 * sin(pi / 16)));
+    assert_true(sim_arena_contains(&arena, 200 + 50.5, 200));
+}
+
+static void expect_parse_error(const char *text, const char *want)
+{
+    char err[512] = "";
+    if (sim_arena_parse(&arena, text, strlen(text), "m", err, sizeof err) == 0) {
+        fail_msg("accepted, want \"%s\": %s", want, text);
+    }
+    if (strstr(err, want) == NULL) {
+        fail_msg("got \"%s\", want \"%s\"", err, want);
+    }
+    assert_int_equal(arena.n_segments, 0);
+}
+
+static void test_circle_rejects(void **state)
+{
+    static char text[64 * 40];
+    size_t n;
+    int k;
+    (void)state;
+#define ROOM "gnp-arena 1\nboundary 0 0 500 0 500 500 0 500\nstart a 100 100 0\n"
+    expect_parse_error(ROOM "circle 250 250 0\n", "m:4: circle: radius '0' is not a number above 0");
+    expect_parse_error(ROOM "circle 250 250 nan\n", "m:4: circle: radius 'nan' is not");
+    expect_parse_error(ROOM "circle 250 x 20\n", "m:4: circle: centre x and y must be numbers");
+    expect_parse_error(ROOM "circle 250 250 20 7\n", "m:4: circle: segment count '7' is not a whole number in 8..64");
+    expect_parse_error(ROOM "circle 250 250 20 65\n", "m:4: circle: segment count '65'");
+    expect_parse_error(ROOM "circle 250 250 20 16.5\n", "m:4: circle: segment count '16.5'");
+    expect_parse_error(ROOM "circle 250 250 20 16 1\n", "m:4: circle: expected 'circle x y r [n]', got 5 fields");
+    expect_parse_error(ROOM "circle 999990 250 20\n", "m:4: circle: reaches beyond the coordinate limit");
+    /* 64 sides of 1 mm need r >= 10.2 mm. */
+    expect_parse_error(ROOM "circle 250 250 10 64\n", "m:4: circle: radius 10 mm with 64 segments gives sides of 0.981 mm");
+    /* Out of the room, across its wall, across another circle. */
+    expect_parse_error(ROOM "circle 800 800 40\n", "m:4: obstacle or circle lies outside the boundary of line 2");
+    expect_parse_error(ROOM "circle 20 250 40\n", "crosses or overlaps a segment of line 2");
+    expect_parse_error(ROOM "circle 250 250 40\ncircle 300 250 40\n", "m:5: segment");
+    /* Capacities: 31 circles of 16 sides and the boundary fit 512 segments
+     * exactly... */
+    n = (size_t)snprintf(text, sizeof text, "gnp-arena 1\nboundary 0 0 6000 0 6000 600 0 600\nstart a 40 40 0\n");
+    for (k = 0; k < 31; k++) {
+        n += (size_t)snprintf(text + n, sizeof text - n, "circle %d 300 60 16\n", 100 + 180 * k);
+    }
+    {
+        char err[512] = "";
+        if (sim_arena_parse(&arena, text, n, "m", err, sizeof err) != 0) {
+            fail_msg("%s", err);
+        }
+        assert_int_equal(arena.n_segments, 4 + 31 * 16);
+    }
+    /* ...and one segment more is refused. */
+    n += (size_t)snprintf(text + n, sizeof text - n, "circle 5700 300 60 16\n");
+    expect_parse_error(text, "m:35: too many wall segments (at most 512 in an arena)");
+#undef ROOM
 }
 
 static void test_missing_file(void **state)
@@ -153,6 +259,8 @@ int main(void)
         cmocka_unit_test(test_training_arena_loads),
         cmocka_unit_test(test_implementation_arena_has_ten_starts),
         cmocka_unit_test(test_bad_files_name_their_line),
+        cmocka_unit_test(test_circle_vertices),
+        cmocka_unit_test(test_circle_rejects),
         cmocka_unit_test(test_missing_file),
         cmocka_unit_test(test_parse_text_and_limits),
         cmocka_unit_test(test_contains),

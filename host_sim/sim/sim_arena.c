@@ -190,29 +190,14 @@ static int tokenize(char *line, char **tok, int max)
     }
 }
 
-static int parse_poly(sim_arena_t *a, const ctx_t *c, uint32_t line, sim_poly_kind_t kind,
-                      char **tok, int ntok)
+/* Append a polygon or polyline of nv vertices (v holds x y pairs) as
+ * segments; `what` names the item in messages. */
+static int add_poly(sim_arena_t *a, const ctx_t *c, uint32_t line, sim_poly_kind_t kind,
+                    const char *what, const double *v, int nv)
 {
-    static const char *const kind_name[] = {"boundary", "obstacle", "wall"};
     int closed = kind != SIM_POLY_WALL;
-    int nv, k;
-    double v[2 * SIM_ARENA_MAX_SEGMENTS + 2];
+    int k;
     sim_poly_t *poly;
-    if ((ntok - 1) % 2 != 0) {
-        return fail(c, line, "%s: odd number of coordinates (%d): expected x y pairs",
-                    kind_name[kind], ntok - 1);
-    }
-    nv = (ntok - 1) / 2;
-    if (nv < (closed ? 3 : 2)) {
-        return fail(c, line, "%s: %d vertices, needs at least %d", kind_name[kind], nv,
-                    closed ? 3 : 2);
-    }
-    for (k = 1; k < ntok; k++) {
-        if (parse_number(tok[k], &v[k - 1]) != 0) {
-            return fail(c, line, "%s: coordinate %d '%s' is not a number in -1e6..1e6",
-                        kind_name[kind], k, tok[k]);
-        }
-    }
     if (a->n_polys == SIM_ARENA_MAX_POLYS) {
         return fail(c, line, "too many polygons and walls (at most %d)", SIM_ARENA_MAX_POLYS);
     }
@@ -237,12 +222,76 @@ static int parse_poly(sim_arena_t *a, const ctx_t *c, uint32_t line, sim_poly_ki
         len = hypot(s->bx - s->ax, s->by - s->ay);
         if (!(len >= SIM_ARENA_MIN_SEGMENT_MM)) {
             return fail(c, line, "%s: segment from vertex %d to vertex %d is %.3g mm long (at least %g)",
-                        kind_name[kind], k + 1, n + 1, len, SIM_ARENA_MIN_SEGMENT_MM);
+                        what, k + 1, n + 1, len, SIM_ARENA_MIN_SEGMENT_MM);
         }
         a->n_segments++;
         poly->count++;
     }
     return 0;
+}
+
+static int parse_poly(sim_arena_t *a, const ctx_t *c, uint32_t line, sim_poly_kind_t kind,
+                      char **tok, int ntok)
+{
+    static const char *const kind_name[] = {"boundary", "obstacle", "wall"};
+    int closed = kind != SIM_POLY_WALL;
+    int nv, k;
+    double v[2 * SIM_ARENA_MAX_SEGMENTS + 2];
+    if ((ntok - 1) % 2 != 0) {
+        return fail(c, line, "%s: odd number of coordinates (%d): expected x y pairs",
+                    kind_name[kind], ntok - 1);
+    }
+    nv = (ntok - 1) / 2;
+    if (nv < (closed ? 3 : 2)) {
+        return fail(c, line, "%s: %d vertices, needs at least %d", kind_name[kind], nv,
+                    closed ? 3 : 2);
+    }
+    for (k = 1; k < ntok; k++) {
+        if (parse_number(tok[k], &v[k - 1]) != 0) {
+            return fail(c, line, "%s: coordinate %d '%s' is not a number in -1e6..1e6",
+                        kind_name[kind], k, tok[k]);
+        }
+    }
+    return add_poly(a, c, line, kind, kind_name[kind], v, nv);
+}
+
+/* circle x y r [n]: an obstacle, the regular n-gon inscribed in the circle
+ * (sim_arena.h), vertex k at angle 2 pi k / n. */
+static int parse_circle(sim_arena_t *a, const ctx_t *c, uint32_t line, char **tok, int ntok)
+{
+    double x, y, r, nd = SIM_ARENA_CIRCLE_SEGMENTS;
+    double v[2 * SIM_ARENA_CIRCLE_MAX_SEGMENTS];
+    double side;
+    int n, k;
+    if (ntok != 4 && ntok != 5) {
+        return fail(c, line, "circle: expected 'circle x y r [n]', got %d fields", ntok - 1);
+    }
+    if (parse_number(tok[1], &x) != 0 || parse_number(tok[2], &y) != 0) {
+        return fail(c, line, "circle: centre x and y must be numbers in -1e6..1e6");
+    }
+    if (parse_number(tok[3], &r) != 0 || !(r > 0.0)) {
+        return fail(c, line, "circle: radius '%s' is not a number above 0", tok[3]);
+    }
+    if (ntok == 5 && (parse_number(tok[4], &nd) != 0 || nd != floor(nd) ||
+                      nd < SIM_ARENA_CIRCLE_MIN_SEGMENTS || nd > SIM_ARENA_CIRCLE_MAX_SEGMENTS)) {
+        return fail(c, line, "circle: segment count '%s' is not a whole number in %d..%d", tok[4],
+                    SIM_ARENA_CIRCLE_MIN_SEGMENTS, SIM_ARENA_CIRCLE_MAX_SEGMENTS);
+    }
+    n = (int)nd;
+    if (fabs(x) + r > SIM_ARENA_COORD_MAX || fabs(y) + r > SIM_ARENA_COORD_MAX) {
+        return fail(c, line, "circle: reaches beyond the coordinate limit of -1e6..1e6");
+    }
+    side = 2.0 * r * sin(PI / n);
+    if (!(side >= SIM_ARENA_MIN_SEGMENT_MM)) {
+        return fail(c, line, "circle: radius %g mm with %d segments gives sides of %.3g mm (at least %g)",
+                    r, n, side, SIM_ARENA_MIN_SEGMENT_MM);
+    }
+    for (k = 0; k < n; k++) {
+        double t = 2.0 * PI * k / n;
+        v[2 * k] = x + r * cos(t);
+        v[2 * k + 1] = y + r * sin(t);
+    }
+    return add_poly(a, c, line, SIM_POLY_OBSTACLE, "circle", v, n);
 }
 
 static int parse_start(sim_arena_t *a, const ctx_t *c, uint32_t line, char **tok, int ntok)
@@ -327,14 +376,52 @@ static int parse_line(sim_arena_t *a, const ctx_t *c, uint32_t line, char *text,
     if (strcmp(tok[0], "wall") == 0) {
         return parse_poly(a, c, line, SIM_POLY_WALL, tok, ntok);
     }
+    if (strcmp(tok[0], "circle") == 0) {
+        return parse_circle(a, c, line, tok, ntok);
+    }
     if (strcmp(tok[0], "start") == 0) {
         return parse_start(a, c, line, tok, ntok);
     }
     if (strcmp(tok[0], "gnp-arena") == 0) {
         return fail(c, line, "'gnp-arena' given twice");
     }
-    return fail(c, line, "unknown item '%s' (expected name, boundary, obstacle, wall or start)",
+    return fail(c, line, "unknown item '%s' (expected name, boundary, obstacle, circle, wall or start)",
                 tok[0]);
+}
+
+/* Every obstacle, circle and wall lies inside the boundary.  Segments do
+ * not cross (checked before), so each item is wholly inside or wholly
+ * outside, touching aside; a segment's midpoint decides unless it lies on
+ * the boundary itself. */
+static int check_inside_boundary(const sim_arena_t *a, const ctx_t *c)
+{
+    const sim_poly_t *boundary = NULL;
+    uint32_t i, j, k;
+    for (k = 0; k < a->n_polys; k++) {
+        if (a->poly[k].kind == SIM_POLY_BOUNDARY) {
+            boundary = &a->poly[k];
+        }
+    }
+    for (k = 0; k < a->n_polys; k++) {
+        const sim_poly_t *p = &a->poly[k];
+        if (p == boundary) {
+            continue;
+        }
+        for (i = p->first; i < p->first + p->count; i++) {
+            const sim_segment_t *s = &a->segment[i];
+            double mx = 0.5 * (s->ax + s->bx), my = 0.5 * (s->ay + s->by);
+            double d = INFINITY;
+            for (j = boundary->first; j < boundary->first + boundary->count; j++) {
+                d = fmin(d, sim_segment_distance(&a->segment[j], mx, my));
+            }
+            if (d > 1e-6 && !poly_contains(a, boundary, mx, my)) {
+                return fail(c, p->line, "%s lies outside the boundary of line %u",
+                            p->kind == SIM_POLY_WALL ? "wall" : "obstacle or circle",
+                            (unsigned)boundary->line);
+            }
+        }
+    }
+    return 0;
 }
 
 /* Whole-arena checks, once every line is read. */
@@ -360,6 +447,9 @@ static int check_arena(sim_arena_t *a, const ctx_t *c, uint32_t last_line)
                             s->ax, s->ay, s->bx, s->by, (unsigned)a->segment[i].line);
             }
         }
+    }
+    if (check_inside_boundary(a, c) != 0) {
+        return -1;
     }
     for (k = 0; k < a->n_starts; k++) {
         const sim_start_t *s = &a->start[k];

@@ -10,6 +10,9 @@
  *   boundary x0 y0 x1 y1 x2 y2 ...     the outer wall, a closed polygon
  *                                      (>= 3 vertices, exactly one)
  *   obstacle x0 y0 x1 y1 x2 y2 ...     a closed polygon inside (>= 3)
+ *   circle x y r [n]                   a round obstacle of radius r: the regular
+ *                                      n-gon inscribed in the circle (n 8..64,
+ *                                      default 16), vertex k at angle 360 k / n
  *   wall x0 y0 x1 y1 ...               an open polyline, e.g. a thin wall (>= 2)
  *   start NAME x y heading_deg         a named start pose (>= 1)
  *
@@ -18,9 +21,17 @@
  * the arena empty, never half-loaded.  Checked: the version, keywords, the
  * count and syntax of numbers (finite, |v| <= 1e6), an extent of at most
  * 10 m each way, segments of at least
- * 1 mm, no two segments crossing, capacities, names (unique starts), and
- * that every start puts the whole robot inside the boundary, outside every
+ * 1 mm, no two segments crossing, that every obstacle, circle and wall
+ * lies inside the boundary, capacities, names (unique starts), and that
+ * every start puts the whole robot inside the boundary, outside every
  * obstacle and clear of every wall.
+ *
+ * A circle is an ordinary obstacle once loaded (its n segments, kind
+ * SIM_POLY_OBSTACLE): the simulator, sensors and checks see the polygon.
+ * With 16 sides a face lies r (1 - cos(180/16 deg)) = 1.9 % of r inside
+ * the circle (1.5 mm at r = 80 mm) and the wall turns 22.5 degrees at each
+ * vertex, so the robot meets a nearly smooth curve for 16 segments of the
+ * budget; 8 is the fewest that still reads as round, 64 is plenty.
  *
  * The arena is a caller-owned struct of fixed capacity (no allocation); it
  * is read-only once loaded and may be shared by any number of threads.
@@ -41,6 +52,9 @@
 #define SIM_ARENA_LINE_MAX 8192 /* bytes per line */
 #define SIM_ARENA_COORD_MAX 1.0e6 /* mm */
 #define SIM_ARENA_MIN_SEGMENT_MM 1.0
+#define SIM_ARENA_CIRCLE_SEGMENTS 16 /* a circle's n when the file gives none */
+#define SIM_ARENA_CIRCLE_MIN_SEGMENTS 8
+#define SIM_ARENA_CIRCLE_MAX_SEGMENTS 64
 /* Width and height of the walls' bounding box at most (10 m: a Khepera
  * arena is about 1 m; the world's grid grows with the area). */
 #define SIM_ARENA_EXTENT_MAX_MM 10000.0
