@@ -264,6 +264,8 @@ unit-test: $(SIM_TEST_BINS) $(B)/sim-O0/tests/test_sim_determinism $(B)/sim-O2/t
     $(GNP)
 # gnp run / gnp bench from the command line, and the two analysis scripts.
 TEST_SCRIPTS += tests/test_sim_cli.sh
+# plot_arenas.py on the shipped arenas, and its bad input.
+TEST_SCRIPTS += tests/test_arenas.sh
 
 # `make bench`: robot steps per second of the training workload (random
 # paper-shaped genomes, 8 noisy sensors, 1000-step episodes), one thread and

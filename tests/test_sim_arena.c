@@ -1,7 +1,9 @@
 /* test_sim_arena.c - the arena files shipped load; every malformed file is
  * rejected with its line number and a message that says what is wrong. */
+#define _POSIX_C_SOURCE 200809L /* opendir */
 #include "gnp_test_util.h"
 
+#include <dirent.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -36,6 +38,34 @@ static void test_implementation_arena_has_ten_starts(void **state)
     for (k = 0; k < arena.n_starts; k++) {
         assert_true(sim_arena_contains(&arena, arena.start[k].pose.x, arena.start[k].pose.y));
     }
+}
+
+/* Every arena file shipped in host_sim/arenas/ loads: a new arena cannot
+ * land broken, whatever the tests below name. */
+static void test_every_shipped_arena_loads(void **state)
+{
+    DIR *dir = opendir(SIM_ARENA_DIR);
+    const struct dirent *e;
+    unsigned n = 0;
+    (void)state;
+    assert_non_null(dir);
+    while ((e = readdir(dir)) != NULL) {
+        size_t len = strlen(e->d_name);
+        char path[512], err[512] = "";
+        if (len < 7 || strcmp(e->d_name + len - 6, ".arena") != 0) {
+            continue;
+        }
+        snprintf(path, sizeof path, "%s/%s", SIM_ARENA_DIR, e->d_name);
+        if (sim_arena_load(&arena, path, err, sizeof err) != 0) {
+            fail_msg("%s", err);
+        }
+        /* The file is named after the arena it holds. */
+        assert_int_equal(strlen(arena.name), len - 6);
+        assert_memory_equal(arena.name, e->d_name, len - 6);
+        n++;
+    }
+    closedir(dir);
+    assert_true(n >= 2);
 }
 
 typedef struct {
@@ -258,6 +288,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_training_arena_loads),
         cmocka_unit_test(test_implementation_arena_has_ten_starts),
+        cmocka_unit_test(test_every_shipped_arena_loads),
         cmocka_unit_test(test_bad_files_name_their_line),
         cmocka_unit_test(test_circle_vertices),
         cmocka_unit_test(test_circle_rejects),
