@@ -72,6 +72,7 @@ help:
 	@echo "make reproduce-quick every stage of it at a small scale (a few minutes)"
 	@echo "make analysis        remake tables, figures and REPORT.md of results/RESULTS"
 	@echo "make sim-plots       the simulator's documentation figures"
+	@echo "make arena-plots     every arena with its start poses (docs/img/arenas.png)"
 	@echo "make firmware-lib    the core for the host and for Cortex-M0+, with sizes"
 	@echo "make check-nomalloc  fail if the core uses heap, stdio, floats or mutable globals"
 	@echo "make sizes           agent RAM (sizeof) and the Cortex-M0+ library size"
@@ -311,6 +312,16 @@ sim-plots: $(GNP)
 	$(Q)$(GNP) bench --ir-sweep $(SIM_PLOTS)/ir-sweep.csv
 	$(Q)$(PYTHON) analysis/sensor_response.py $(SIM_PLOTS)/ir-sweep.csv -o $(SIM_PLOTS)/ir-response.png
 	@echo "sim-plots: $(SIM_PLOTS)/wall-follower-training.png wall-follower-implementation.png ir-response.png"
+
+# `make arena-plots`: every arena with its start poses, the figure of
+# docs/experiments.md (docs/img/arenas.png is a copy of it).
+ARENA_FILES := $(addprefix host_sim/arenas/,training.arena implementation.arena open_room.arena \
+               maze.arena cluttered.arena)
+.PHONY: arena-plots
+arena-plots:
+	@mkdir -p $(B)/arena-plots
+	$(Q)$(PYTHON) analysis/plot_arenas.py $(ARENA_FILES) -o $(B)/arena-plots/arenas.png
+	@echo "arena-plots: $(B)/arena-plots/arenas.png"
 
 # ---- host_sim: genome files and export (host_sim/io) --------------------------
 #

@@ -83,7 +83,7 @@ def main(argv):
         axes[k // cols][k % cols].set_axis_off()
     fig.suptitle(args.title or "Arenas (mm): walls, and each start pose as the 55 mm robot "
                  "with its heading", fontsize=11)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 1 - 0.35 / (4.8 * rows)))  # room for the suptitle
     try:
         fig.savefig(args.output, dpi=110)
     except OSError as e:

@@ -40,6 +40,47 @@ static void test_implementation_arena_has_ten_starts(void **state)
     }
 }
 
+/* The unseen arenas of docs/experiments.md as that page describes them:
+ * ten starts each, the robot clear of every wall at each, and in the open
+ * room every start at least 220 mm from any wall (out of IR reach). */
+static void test_unseen_arenas(void **state)
+{
+    static const struct {
+        const char *name;
+        unsigned polys, segments;
+        double min_clearance; /* mm from the robot's centre to the nearest wall */
+    } want[] = {
+        {"open_room", 2, 5 + 16, 220.0},
+        {"maze", 2, 13 + 13, 80.0},
+        {"cluttered", 14, 4 + 9 * 16 + 4 + 4 + 4 + 3, 50.0},
+    };
+    size_t k;
+    (void)state;
+    for (k = 0; k < sizeof want / sizeof want[0]; k++) {
+        char path[256], err[512] = "";
+        unsigned i, j;
+        double closest = 1e9;
+        snprintf(path, sizeof path, "%s/%s.arena", SIM_ARENA_DIR, want[k].name);
+        if (sim_arena_load(&arena, path, err, sizeof err) != 0) {
+            fail_msg("%s", err);
+        }
+        assert_string_equal(arena.name, want[k].name);
+        assert_int_equal(arena.n_starts, 10);
+        assert_int_equal(arena.n_polys, want[k].polys);
+        assert_int_equal(arena.n_segments, want[k].segments);
+        for (i = 0; i < arena.n_starts; i++) {
+            for (j = 0; j < arena.n_segments; j++) {
+                closest = fmin(closest, sim_segment_distance(&arena.segment[j], arena.start[i].pose.x,
+                                                             arena.start[i].pose.y));
+            }
+        }
+        if (fabs(closest - want[k].min_clearance) > 0.5) {
+            fail_msg("%s: nearest wall %.1f mm from a start, docs say %.0f", want[k].name, closest,
+                     want[k].min_clearance);
+        }
+    }
+}
+
 /* Every arena file shipped in host_sim/arenas/ loads: a new arena cannot
  * land broken, whatever the tests below name. */
 static void test_every_shipped_arena_loads(void **state)
@@ -65,7 +106,7 @@ static void test_every_shipped_arena_loads(void **state)
         n++;
     }
     closedir(dir);
-    assert_true(n >= 2);
+    assert_true(n >= 5);
 }
 
 typedef struct {
@@ -289,6 +330,7 @@ int main(void)
         cmocka_unit_test(test_training_arena_loads),
         cmocka_unit_test(test_implementation_arena_has_ten_starts),
         cmocka_unit_test(test_every_shipped_arena_loads),
+        cmocka_unit_test(test_unseen_arenas),
         cmocka_unit_test(test_bad_files_name_their_line),
         cmocka_unit_test(test_circle_vertices),
         cmocka_unit_test(test_circle_rejects),
