@@ -53,6 +53,27 @@ total=$(awk -F, 'NR > 1 { if ($7 <= 0) bad = 1; s += $7 } END { print bad ? -1 :
 "$GNP" eval -o "$dir/e3.csv" -r 1 $WF 2>/dev/null || fail "gnp eval with defaults failed"
 awk -F, 'NR > 1 && $8 != 3000 { bad = 1 } END { exit bad }' "$dir/e3.csv" || fail "default steps are not 3000"
 
+# The behaviour columns are shares in [0, 1], the model columns the defaults,
+# and the per-node reward is the per-step one times steps over nodes.
+awk -F, 'NR > 1 && ($14 < 0 || $14 > 1 || $16 < 0 || $16 > 1 || $18 < 0 || $18 > 1 || $15 < 0 ||
+                    $19 != "khepera1" || $20 != "clean" || $21 != "noisy") { bad = 1 }
+         NR > 1 { d = $13 - $9 * $8 / $12; if (d > 1e-12 || d < -1e-12) bad = 1 }
+         END { exit bad }' "$dir/e1.csv" || fail "behaviour or model columns out of range"
+
+# --reset-q starts from Q = 0: the committed trained genome has learned Q
+# values, so its rows change; the wall follower has none, so they do not.
+G=genomes/trained.json
+"$GNP" eval -o "$dir/q1.csv" -r 1 -n 300 $G 2>/dev/null || fail "gnp eval of $G failed"
+"$GNP" eval -o "$dir/q0.csv" -r 1 -n 300 --reset-q $G 2>/dev/null || fail "gnp eval --reset-q failed"
+cmp -s "$dir/q1.csv" "$dir/q0.csv" && fail "--reset-q changed nothing for $G"
+"$GNP" eval -o "$dir/w0.csv" -r 2 -n 300 -j 1 --case W --reset-q $WF $WF 2>/dev/null || fail "--reset-q on $WF failed"
+cmp -s "$dir/e1.csv" "$dir/w0.csv" || fail "--reset-q changed a genome whose Q values are 0"
+# Another model, named in the rows.
+"$GNP" eval -o "$dir/m.csv" -r 1 -n 300 --ir-model khepera2 --score noisy --signal median3 $WF 2>/dev/null ||
+    fail "gnp eval with a model failed"
+awk -F, 'NR > 1 && ($19 != "khepera2" || $20 != "noisy" || $21 != "median3") { bad = 1 } END { exit bad }' \
+    "$dir/m.csv" || fail "the model columns do not name the model asked for"
+
 # Bad input: exit 2, a message naming it, no output written.
 check_bad() { # expected-text args...
     want=$1
@@ -66,6 +87,8 @@ check_bad() { # expected-text args...
 }
 check_bad "--out FILE is required" $WF
 check_bad "no genome files given" -o "$dir/bad.csv"
+check_bad "--ir-model: 'k9' is not khepera1 or khepera2" -o "$dir/bad.csv" --ir-model k9 $WF
+check_bad "--signal: 'loud' is not noisy, clean or median3" -o "$dir/bad.csv" --signal loud $WF
 check_bad "--reps: must be at least 1" -o "$dir/bad.csv" -r 0 $WF
 check_bad "--method: expected tsrl, rl or gnp" -o "$dir/bad.csv" --method xx $WF
 check_bad "--epsilon: expected a number in [0, 1]" -o "$dir/bad.csv" --epsilon 2 $WF

@@ -25,6 +25,7 @@
 
 #include "cli/cli.h"
 #include "cli/cli_model.h"
+#include "ga/ga_ops.h"
 #include "io/io_file.h"
 #include "io/io_genome.h"
 #include "sim/sim_arena.h"
@@ -45,6 +46,7 @@ typedef struct {
     uint64_t seed;
     unsigned threads;
     cli_model_t model; /* the flags' part of the model */
+    bool reset_q;      /* start from Q = 0 instead of the learned values */
 } eval_opts_t;
 
 typedef struct {
@@ -87,6 +89,7 @@ static void usage(FILE *out)
             "      --method M       tsrl, rl (single stage) or gnp (no learning); default:\n"
             "                       the genome's training method, else tsrl\n"
             "      --case NAME      case label for every row (default: each genome's case)\n"
+            "      --reset-q        start from Q = 0, not the Q values learned in training\n"
             CLI_MODEL_HELP
             "                      (one IR model for all genomes of a call)\n"
             "  -s, --seed N         base seed (default 1)\n"
@@ -144,7 +147,7 @@ static uint64_t run_seed(uint64_t base, unsigned genome, unsigned start, unsigne
 static int parse_args(int argc, char **argv, eval_opts_t *o, int *first_genome)
 {
     enum { OPT_EPS = 256, OPT_ALPHA, OPT_GAMMA, OPT_NOISE, OPT_METHOD, OPT_CASE, OPT_VISITS, OPT_IR, OPT_SCORE,
-           OPT_SIGNAL };
+           OPT_SIGNAL, OPT_RESET_Q };
     static const struct option longopts[] = {
         {"out", required_argument, NULL, 'o'},      {"arena", required_argument, NULL, 'a'},
         {"reps", required_argument, NULL, 'r'},     {"steps", required_argument, NULL, 'n'},
@@ -154,7 +157,8 @@ static int parse_args(int argc, char **argv, eval_opts_t *o, int *first_genome)
         {"seed", required_argument, NULL, 's'},     {"threads", required_argument, NULL, 'j'},
         {"visits", required_argument, NULL, OPT_VISITS}, {"help", no_argument, NULL, 'h'},
         {"ir-model", required_argument, NULL, OPT_IR}, {"score", required_argument, NULL, OPT_SCORE},
-        {"signal", required_argument, NULL, OPT_SIGNAL}, {NULL, 0, NULL, 0}};
+        {"signal", required_argument, NULL, OPT_SIGNAL}, {"reset-q", no_argument, NULL, OPT_RESET_Q},
+        {NULL, 0, NULL, 0}};
     unsigned long long v;
     int c;
     gnp_learning_t probe;
@@ -173,6 +177,7 @@ static int parse_args(int argc, char **argv, eval_opts_t *o, int *first_genome)
     o->seed = 1;
     o->threads = 0;
     cli_model_init(&o->model);
+    o->reset_q = false;
     optind = 1;
     while ((c = getopt_long(argc, argv, "o:a:r:n:s:j:h", longopts, NULL)) != -1) {
         switch (c) {
@@ -220,6 +225,7 @@ static int parse_args(int argc, char **argv, eval_opts_t *o, int *first_genome)
             break;
         case OPT_CASE: o->case_name = optarg; break;
         case OPT_VISITS: o->visits_path = optarg; break;
+        case OPT_RESET_Q: o->reset_q = true; break;
         case OPT_IR:
         case OPT_SCORE:
         case OPT_SIGNAL:
@@ -259,6 +265,9 @@ static int load_genomes(const eval_opts_t *o, char **paths, unsigned n, eval_gen
         if (io_genome_load(paths[k], &g[k].genome, &g[k].meta, err, sizeof err) != 0) {
             fprintf(stderr, "gnp eval: %s\n", err);
             return -1;
+        }
+        if (o->reset_q) {
+            ga_genome_clear_q(&g[k].genome);
         }
         method = o->method != NULL ? o->method : genome_method(&g[k].meta);
         if (*method == '\0') {

@@ -10,6 +10,7 @@
 
 #include "cli/cli.h"
 #include "cli/cli_model.h"
+#include "ga/ga_ops.h"
 #include "io/io_genome.h"
 #include "sim/sim_episode.h"
 #include "sim/sim_world.h"
@@ -40,6 +41,7 @@ static void usage(FILE *out)
             "                      the default) or B (eps 0.15, alpha 0.70); gamma 0.9\n"
             "      --epsilon E, --alpha A, --gamma G   override one rate (0..1)\n"
             "      --no-learning   run the genome's Q values without updating them\n"
+            "      --reset-q       start from Q = 0, not the genome's Q values\n"
             "      --method M      tsrl (default), rl (single-stage: connection 0 always)\n"
             "                      or gnp (plain GNP: sub node 0, connection 0, no learning)\n"
             CLI_MODEL_HELP
@@ -111,7 +113,7 @@ static int write_csv(const char *path, const char *genome_path, const char *aren
 int cmd_run(int argc, char **argv)
 {
     enum { OPT_START = 256, OPT_POSE, OPT_SEED, OPT_CASE, OPT_EPS, OPT_ALPHA, OPT_GAMMA, OPT_NOLEARN, OPT_METHOD,
-           OPT_IR, OPT_SCORE, OPT_SIGNAL };
+           OPT_IR, OPT_SCORE, OPT_SIGNAL, OPT_RESET_Q };
     static const struct option opts[] = {
         {"genome", required_argument, NULL, 'g'}, {"output", required_argument, NULL, 'o'},
         {"arena", required_argument, NULL, 'a'},  {"start", required_argument, NULL, OPT_START},
@@ -121,7 +123,8 @@ int cmd_run(int argc, char **argv)
         {"alpha", required_argument, NULL, OPT_ALPHA}, {"gamma", required_argument, NULL, OPT_GAMMA},
         {"no-learning", no_argument, NULL, OPT_NOLEARN}, {"method", required_argument, NULL, OPT_METHOD},
         {"ir-model", required_argument, NULL, OPT_IR}, {"score", required_argument, NULL, OPT_SCORE},
-        {"signal", required_argument, NULL, OPT_SIGNAL}, {"help", no_argument, NULL, 'h'},
+        {"signal", required_argument, NULL, OPT_SIGNAL}, {"reset-q", no_argument, NULL, OPT_RESET_Q},
+        {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0},
     };
     const char *genome_path = NULL, *out_path = NULL, *arena_path = "host_sim/arenas/training.arena";
@@ -129,7 +132,7 @@ int cmd_run(int argc, char **argv)
     double eps = -1, alpha = -1, gamma = -1, sigma = 50.0, v;
     uint64_t steps = 1000, seed = 1;
     char case_name = 'A';
-    int learning = 1, c, rc;
+    int learning = 1, reset_q = 0, c, rc;
     const char *method = "tsrl";
     gnp_learning_t method_learn;
     cli_model_t flags, model;
@@ -185,6 +188,7 @@ int cmd_run(int argc, char **argv)
             *(c == OPT_EPS ? &eps : c == OPT_ALPHA ? &alpha : &gamma) = v;
             break;
         case OPT_NOLEARN: learning = 0; break;
+        case OPT_RESET_Q: reset_q = 1; break;
         case OPT_METHOD:
             if (sim_learning_method(optarg, &method_learn) != 0) {
                 return bad("--method", optarg, SIM_METHODS);
@@ -246,6 +250,9 @@ int cmd_run(int argc, char **argv)
         fprintf(stderr, "gnp run: %s\n", err);
         io_genome_meta_free(&meta);
         return CLI_BAD_INPUT;
+    }
+    if (reset_q) {
+        ga_genome_clear_q(&genome);
     }
     rc = cli_model_for(&flags, meta.config, "run", genome_path, &model);
     io_genome_meta_free(&meta);
