@@ -71,6 +71,7 @@ help:
 	@echo "make reproduce       the paper's experiment into results/RESULTS (RUNS GENERATIONS ...)"
 	@echo "make reproduce-quick every stage of it at a small scale (a few minutes)"
 	@echo "make analysis        remake tables, figures and REPORT.md of results/RESULTS"
+	@echo "make behaviour       does GENOME follow walls? metrics per start, trajectories"
 	@echo "make sim-plots       the simulator's documentation figures"
 	@echo "make arena-plots     every arena with its start poses (docs/img/arenas.png)"
 	@echo "make firmware-lib    the core for the host and for Cortex-M0+, with sizes"
@@ -661,6 +662,28 @@ reproduce-quick: deps $(GNP)
 # Remake the tables, figures and report of results/<name> from its files.
 analysis: deps
 	$(PYTHON) analysis/analyze.py results/$(RESULTS)
+
+# make behaviour: does GENOME (default trained) follow walls?  It runs from
+# every start of BEHAVIOUR_ARENA, learning on, noise on, BEHAVIOUR_REPS
+# repetitions each, for 3000 steps.  It prints the behaviour metrics per start
+# against the goal (analysis/behaviour.py) and draws the trajectories (seed 1)
+# into $(B)/behaviour/.  A goal not met is reported, not a make failure.
+BEHAVIOUR_ARENA ?= host_sim/arenas/implementation.arena
+BEHAVIOUR_REPS  ?= 3
+.PHONY: behaviour
+behaviour: deps $(GNP)
+	@mkdir -p $(B)/behaviour
+	$(Q)$(GNP) eval -a $(BEHAVIOUR_ARENA) -r $(BEHAVIOUR_REPS) -o $(B)/behaviour/$(GENOME).csv \
+	    $(GENOME_H:.h=.json) 2>/dev/null
+	$(Q)rm -f $(B)/behaviour/$(GENOME)-*.csv
+	$(Q)for s in $$(sed -n 's/^start \([^ ]*\).*/\1/p' $(BEHAVIOUR_ARENA)); do \
+	  $(GNP) run -g $(GENOME_H:.h=.json) -a $(BEHAVIOUR_ARENA) --start $$s -n 3000 \
+	    -o $(B)/behaviour/$(GENOME)-$$s.csv >/dev/null || exit 1; done
+	$(Q)$(PYTHON) analysis/plot_trajectory.py $(B)/behaviour/$(GENOME)-*.csv \
+	    -o $(B)/behaviour/$(GENOME).png
+	@echo "behaviour: trajectories in $(B)/behaviour/$(GENOME).png"
+	@# A goal not met is a finding (exit 1 of behaviour.py), not a failure of make.
+	$(Q)$(PYTHON) analysis/behaviour.py $(B)/behaviour/$(GENOME).csv || [ $$? -eq 1 ]
 
 # ---- reports ------------------------------------------------------------------
 

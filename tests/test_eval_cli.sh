@@ -74,6 +74,19 @@ cmp -s "$dir/e1.csv" "$dir/w0.csv" || fail "--reset-q changed a genome whose Q v
 awk -F, 'NR > 1 && ($19 != "khepera2" || $20 != "noisy" || $21 != "median3") { bad = 1 } END { exit bad }' \
     "$dir/m.csv" || fail "the model columns do not name the model asked for"
 
+# analysis/behaviour.py reads the table: one line per start, the goal's
+# verdict in its exit status (0 met, 1 not met, 2 bad input).
+PYTHON=${PYTHON:-/usr/bin/python3}
+"$PYTHON" analysis/behaviour.py "$dir/e1.csv" --band 0 --laps 0 --contact 1 >"$dir/b.out" ||
+    fail "behaviour.py with a goal every start meets: exit $?"
+[ "$(grep -c ' met$' "$dir/b.out")" -eq "$starts" ] || fail "behaviour.py: not one line per start"
+grep -q "met from all $starts starts" "$dir/b.out" || fail "behaviour.py: no verdict line"
+"$PYTHON" analysis/behaviour.py "$dir/e1.csv" --band 1.01 >/dev/null
+[ $? -eq 1 ] || fail "behaviour.py with an unreachable goal did not exit 1"
+head -1 "$dir/e1.csv" | cut -d, -f1-9 >"$dir/short.csv"
+"$PYTHON" analysis/behaviour.py "$dir/short.csv" >/dev/null 2>"$dir/b.err"
+[ $? -eq 2 ] && grep -q "short.csv:1: missing column" "$dir/b.err" || fail "behaviour.py: bad input not named"
+
 # Bad input: exit 2, a message naming it, no output written.
 check_bad() { # expected-text args...
     want=$1
