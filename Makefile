@@ -645,8 +645,9 @@ TEST_PREREQS += $(GNP)
 # again after an interruption.  Scale knobs: RUNS, GENERATIONS, POPULATION,
 # REPS, IMPL_STEPS, CASES, SEED, THREADS.
 RESULTS ?= paper
-# The paper does not state its generations; 200 (docs/experiments.md).
-REPRO_VARS = RESULTS=results/$(RESULTS) GNP=$(GNP) PYTHON=$(PYTHON) GENERATIONS=$(or $(GENERATIONS),200) \
+# The paper does not state its generations: the presets' 1000, the GNP-RL
+# lineage's 300,000 evaluations (docs/experiments.md).
+REPRO_VARS = RESULTS=results/$(RESULTS) GNP=$(GNP) PYTHON=$(PYTHON) GENERATIONS=$(GENERATIONS) \
              $(foreach v,CASES RUNS POPULATION REPS IMPL_STEPS TRAIN_TRACE_STEPS SEED THREADS,\
                $(if $($(v)),$(v)="$($(v))"))
 .PHONY: reproduce reproduce-quick analysis
