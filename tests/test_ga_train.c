@@ -303,6 +303,50 @@ static void test_elite_reeval_averages_its_trials(void **state)
     ga_population_free(&pop);
 }
 
+/* ga.validate: the chosen individual is one of the count fittest, its score
+ * is the best mean among them, widening the field never lowers the score,
+ * and the thread count does not matter. */
+static void test_validation_picks_the_best_mean(void **state)
+{
+    ga_config_t cfg;
+    ga_population_t pop;
+    ga_evaluator_t *e1, *e2;
+    char err[GA_ERR_LEN];
+    uint64_t trials, steps;
+    uint32_t order[4], chosen, chosen2, k;
+    double score, score2, score_all;
+    int among = 0;
+    (void)state;
+    tiny_config(&cfg);
+    random_population(&pop, &cfg);
+    e1 = ga_evaluator_new(&cfg, 1, NULL, err, sizeof err);
+    e2 = ga_evaluator_new(&cfg, 2, NULL, err, sizeof err);
+    assert_non_null(e1);
+    assert_non_null(e2);
+    assert_int_equal(ga_evaluate_population(e1, &pop, 0, &trials, &steps, err, sizeof err), 0);
+    ga_population_best(&pop, order, 4);
+    for (k = 1; k < 4; k++) {
+        assert_true(pop.ind[order[k]].fitness <= pop.ind[order[k - 1]].fitness);
+    }
+    assert_int_equal(ga_validate(e1, &pop, 4, &chosen, &score, err, sizeof err), 0);
+    assert_int_equal(ga_validate(e2, &pop, 4, &chosen2, &score2, err, sizeof err), 0);
+    assert_int_equal(chosen, chosen2);
+    assert_true(score == score2);
+    for (k = 0; k < 4; k++) {
+        among |= order[k] == chosen;
+    }
+    assert_true(among);
+    assert_true(score >= -1.0 && score <= 1.0);
+    assert_int_equal(ga_validate(e1, &pop, 1, &chosen2, &score2, err, sizeof err), 0);
+    assert_int_equal(chosen2, order[0]);
+    assert_true(score >= score2);
+    assert_int_equal(ga_validate(e1, &pop, 1000, &chosen2, &score_all, err, sizeof err), 0);
+    assert_true(score_all >= score);
+    ga_evaluator_free(e1);
+    ga_evaluator_free(e2);
+    ga_population_free(&pop);
+}
+
 /* A whole run with ga.elite_reeval resumes to the same result. */
 static void test_elite_reeval_run_resumes(void **state)
 {
@@ -418,6 +462,7 @@ int main(void)
         cmocka_unit_test(test_elite_never_gets_worse_and_remeasures_exactly),
         cmocka_unit_test(test_elite_reeval_averages_its_trials),
         cmocka_unit_test(test_elite_reeval_run_resumes),
+        cmocka_unit_test(test_validation_picks_the_best_mean),
         cmocka_unit_test(test_threads_and_extension_give_the_same_run),
         cmocka_unit_test(test_bad_input_writes_nothing),
     };

@@ -48,4 +48,13 @@ expect_bad "/config.ini: cannot open" --resume --run "$dir/nothing-here"
 # --force starts it again.
 "$gnp" train --preset tiny --quiet --generations 2 --force --run "$dir/done" >/dev/null ||
     fail "--force failed"
+# ga.validate: the run says which individual it saved and why, and best.json
+# records the validated individual's training fitness.
+out=$("$gnp" train --preset tiny --quiet --generations 2 --set ga.validate=5 --run "$dir/val") ||
+    fail "a run with ga.validate failed"
+line=$(echo "$out" | grep '^validation (ga.validate): saved individual ') || fail "no validation line: $out"
+fit=$(echo "$line" | sed -n 's/.*training fitness \([-0-9.]*\),.*/\1/p')
+saved=$(sed -n 's/^  "fitness": \([-0-9.e]*\),$/\1/p' "$dir/val/best.json")
+awk "BEGIN { d = $fit - $saved; exit !(d < 5e-7 && d > -5e-7) }" ||
+    fail "best.json's fitness $saved is not the validated individual's $fit"
 echo "test_train_cli: ok"

@@ -269,6 +269,11 @@ int cmd_train(int argc, char **argv)
     }
     printf("gnp train: %s: generations %u..%u, best fitness %.6f (generation %u)\n", run,
            res.last_gen + 1 - res.generations, res.last_gen, res.best, res.last_gen);
+    if (res.validated) {
+        printf("validation (ga.validate): saved individual %u, training fitness %.6f, mean %.6f from every "
+               "start of the training arena\n",
+               res.validated_index, res.validated_fitness, res.validation_score);
+    }
     printf("throughput: %" PRIu64 " evaluations, %" PRIu64 " robot steps in %.2f s of "
            "evaluation on %u threads: %.1f evaluations/s, %.0f robot-steps/s\n",
            res.evaluations, res.robot_steps, res.eval_seconds, res.threads,

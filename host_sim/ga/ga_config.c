@@ -80,6 +80,10 @@ static const setting_t settings[] = {
     {"ga", "elite_reeval", T_BOOL, OFF(elite_reeval), 0, 0, NULL,
      "re-evaluate the elite every generation with a fresh seed, its fitness the mean of its "
      "trials so far (paper: no, the elite keeps its first fitness)"},
+    {"ga", "validate", T_U32, OFF(validate), 0, 100000, NULL,
+     "at the end, run the learned genomes of this many fittest of the last generation once from "
+     "every start of the arena, and save the one with the best mean as the run's best (0: off, "
+     "the fittest; paper: off)"},
     {"learning", "method", T_ENUM, OFF(method), 0, 0, method_names,
      "tsrl: two-stage Sarsa; rl: sub nodes only (GNP-RL); gnp: no learning"},
     {"learning", "epsilon", T_REAL, OFF(epsilon), 0, 1, NULL,
@@ -140,6 +144,7 @@ void ga_config_default(ga_config_t *cfg)
     cfg->init_function = GA_INIT_PER_NODE;
     cfg->mutate_function = true;
     cfg->elite_reeval = false;
+    cfg->validate = 0;
     cfg->method = GA_METHOD_TSRL;
     cfg->epsilon = 0.01;
     cfg->alpha = 0.10;

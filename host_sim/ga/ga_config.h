@@ -83,6 +83,8 @@ typedef struct {
     ga_init_function_t init_function;
     bool mutate_function; /* may mutation change a sub node's function ID */
     bool elite_reeval;    /* the elite runs one more trial every generation */
+    uint32_t validate;    /* at the end, the saved best is the best of this many
+                             fittest on every start of the arena (0: off) */
     /* [learning] (training phase) */
     ga_method_t method;
     double epsilon;

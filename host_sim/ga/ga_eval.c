@@ -2,6 +2,7 @@
  * (see ga_eval.h). */
 #include "ga/ga_eval.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -220,5 +221,54 @@ int ga_remeasure(ga_evaluator_t *ev, const ga_individual_t *ind, double *fitness
         sum += job.result.fitness;
     }
     *fitness = ind->trials > 0 ? sum / (double)ind->trials : 0.0;
+    return 0;
+}
+
+int ga_validate(ga_evaluator_t *ev, const ga_population_t *pop, uint32_t count, uint32_t *chosen,
+                double *score, char *err, size_t err_len)
+{
+    const uint32_t n_starts = ev->arena->n_starts;
+    uint32_t *order, k, s;
+    sim_job_t *jobs;
+    double best = -INFINITY;
+    count = count < 1 ? 1 : (count > pop->size ? pop->size : count);
+    order = malloc(count * sizeof *order);
+    jobs = calloc((size_t)count * n_starts, sizeof *jobs);
+    if (order == NULL || jobs == NULL) {
+        free(order);
+        free(jobs);
+        snprintf(err, err_len, "out of memory");
+        return -1;
+    }
+    ga_population_best(pop, order, count);
+    for (k = 0; k < count; k++) {
+        for (s = 0; s < n_starts; s++) {
+            sim_episode_t *ep = &jobs[(size_t)k * n_starts + s].episode;
+            make_episode(ev, &pop->ind[order[k]].learned, GA_VALIDATION_GEN, order[k], s, ep);
+            ep->start = ev->arena->start[s].pose;
+        }
+    }
+    sim_pool_run(ev->pool, jobs, (size_t)count * n_starts);
+    *chosen = order[0];
+    for (k = 0; k < count; k++) {
+        double sum = 0.0;
+        for (s = 0; s < n_starts; s++) {
+            const sim_job_t *job = &jobs[(size_t)k * n_starts + s];
+            if (job_error(job, order[k], err, err_len) != 0) {
+                free(order);
+                free(jobs);
+                return -1;
+            }
+            sum += job->result.fitness;
+        }
+        /* Strictly better only: among equals the fitter (earlier) one stays. */
+        if (sum / n_starts > best) {
+            best = sum / n_starts;
+            *chosen = order[k];
+        }
+    }
+    *score = best;
+    free(order);
+    free(jobs);
     return 0;
 }

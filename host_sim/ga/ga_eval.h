@@ -51,4 +51,16 @@ int ga_evaluate_population(ga_evaluator_t *ev, ga_population_t *pop, uint32_t ge
 int ga_remeasure(ga_evaluator_t *ev, const ga_individual_t *ind, double *fitness, char *err,
                  size_t err_len);
 
+/*
+ * The validation of ga.validate: the learned genomes of the count fittest
+ * individuals of the evaluated pop each run one trial from every start of
+ * the arena (start s with the seed ga_seed_mix(run seed, GA_VALIDATION_GEN,
+ * index, s)); *chosen is the index with the best mean (the fitter one, then
+ * the lower index, among equals) and *score that mean.  count is clamped to
+ * 1 .. pop->size.  Returns 0 or -1 with err.
+ */
+#define GA_VALIDATION_GEN 0xffffffffu
+int ga_validate(ga_evaluator_t *ev, const ga_population_t *pop, uint32_t count, uint32_t *chosen,
+                double *score, char *err, size_t err_len);
+
 #endif /* GA_EVAL_H */

@@ -62,7 +62,7 @@ ga_stats_t ga_population_stats(const ga_population_t *pop)
 
 /* Indices of cur sorted by fitness, best first, lower index first among
  * equals (insertion sort: stable, and only the first `count` are needed). */
-static void best_indices(const ga_population_t *cur, uint32_t *order, uint32_t count)
+void ga_population_best(const ga_population_t *cur, uint32_t *order, uint32_t count)
 {
     uint32_t filled = 0, k, j;
     for (k = 0; k < cur->size; k++) {
@@ -112,7 +112,7 @@ int ga_population_next(const ga_population_t *cur, ga_population_t *next,
         fitness[k] = cur->ind[k].fitness;
     }
     if (counts->elite > 0) {
-        best_indices(cur, order, counts->elite);
+        ga_population_best(cur, order, counts->elite);
     }
     for (k = 0; k < counts->elite; k++) {
         next->ind[out] = cur->ind[order[k]];

@@ -70,6 +70,10 @@ void ga_population_free(ga_population_t *pop);
 /* Every individual random (ga_genome_random), unevaluated. */
 void ga_population_random(ga_population_t *pop, const ga_ops_params_t *p, ga_rand_t *r);
 
+/* The indices of the count fittest individuals of an evaluated population,
+ * best first (the lower index first among equals); count <= pop->size. */
+void ga_population_best(const ga_population_t *pop, uint32_t *order, uint32_t count);
+
 /* Statistics over an evaluated population. */
 ga_stats_t ga_population_stats(const ga_population_t *pop);
 

@@ -348,9 +348,25 @@ static int loop(run_t *run, ga_train_result_t *res, char *err, size_t err_len)
                     eta);
             fflush(stderr);
         }
-        if (due && save_best(run->paths[P_BEST_JSON], run->paths[P_BEST_H], cfg, gen,
-                             &run->cur.ind[row.stats.best_index], err, err_len) != 0) {
-            return GA_TRAIN_FAILED;
+        if (due) {
+            uint32_t best = row.stats.best_index;
+            /* The run's last best: the validated one when asked
+             * (ga.validate), so that a lucky trial from one start is not
+             * what the run hands on. */
+            if (cfg->validate > 0 && gen + 1 == cfg->generations) {
+                double score;
+                if (ga_validate(run->ev, &run->cur, cfg->validate, &best, &score, err, err_len) != 0) {
+                    return GA_TRAIN_FAILED;
+                }
+                res->validated = true;
+                res->validated_index = best;
+                res->validation_score = score;
+                res->validated_fitness = run->cur.ind[best].fitness;
+            }
+            if (save_best(run->paths[P_BEST_JSON], run->paths[P_BEST_H], cfg, gen, &run->cur.ind[best], err,
+                          err_len) != 0) {
+                return GA_TRAIN_FAILED;
+            }
         }
         if (ga_population_next(&run->cur, &run->next, &counts, cfg->tournament, cfg->q_inherit,
                                &ops, ga_rng_rand(&run->rng)) != 0) {

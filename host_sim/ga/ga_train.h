@@ -51,6 +51,11 @@ typedef struct {
     uint64_t robot_steps;
     double eval_seconds;   /* wall time spent evaluating */
     uint32_t threads;
+    /* ga.validate: set when this invocation chose the run's best by it */
+    bool validated;
+    uint32_t validated_index;  /* in the last generation */
+    double validated_fitness;  /* its training fitness */
+    double validation_score;   /* its mean over every start of the arena */
 } ga_train_result_t;
 
 /* The default options: run_dir NULL (must be set), all cores, no resume. */
