@@ -81,9 +81,8 @@ static const setting_t settings[] = {
      "re-evaluate the elite every generation with a fresh seed, its fitness the mean of its "
      "trials so far (paper: no, the elite keeps its first fitness)"},
     {"ga", "validate", T_U32, OFF(validate), 0, 100000, NULL,
-     "at the end, run the learned genomes of this many fittest of the last generation once from "
-     "every start of the arena, and save the one with the best mean as the run's best (0: off, "
-     "the fittest; paper: off)"},
+     "at the end, save as the run's best the one of this many fittest of the last generation "
+     "with the best mean from every start of the arena (0: off, as the paper)"},
     {"learning", "method", T_ENUM, OFF(method), 0, 0, method_names,
      "tsrl: two-stage Sarsa; rl: sub nodes only (GNP-RL); gnp: no learning"},
     {"learning", "epsilon", T_REAL, OFF(epsilon), 0, 1, NULL,
