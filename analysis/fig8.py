@@ -60,25 +60,30 @@ def curves(logs):
 COLORS = {"A": "tab:blue", "B": "tab:red", "RL": "tab:green", "GNP": "tab:gray"}
 
 
-def draw(out, logs_by_case, title="Average best fitness in the training phase"):
-    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+def draw(out, logs_by_case, title="Average best fitness in the training phase", styles=None, minmax=True,
+         figsize=(6.4, 4.2)):
+    """styles: {case: matplotlib line keywords} (default: COLORS); minmax:
+    also the min..max band."""
+    fig, ax = plt.subplots(figsize=figsize)
     summary = {}
     for case, logs in sorted(logs_by_case.items()):
         if not logs:
             continue
         gens, mean, sd, lo, hi, n = curves(logs)
-        color = COLORS.get(case, None)
+        style = dict((styles or {}).get(case, {"color": COLORS.get(case, None)}))
         label = f"TSRL({case})" if case in ("A", "B") else case
-        ax.plot(gens, mean, color=color, label=f"{label}, {n} runs")
-        ax.fill_between(gens, mean - sd, mean + sd, color=color, alpha=0.25, linewidth=0)
-        ax.fill_between(gens, lo, hi, color=color, alpha=0.08, linewidth=0)
+        (line,) = ax.plot(gens, mean, label=f"{label}, {n} runs", **style)
+        color = line.get_color()  # the bands in the line's colour, also when the cycle chose it
+        ax.fill_between(gens, mean - sd, mean + sd, color=color, alpha=0.25 if minmax else 0.15, linewidth=0)
+        if minmax:
+            ax.fill_between(gens, lo, hi, color=color, alpha=0.08, linewidth=0)
         summary[case] = {"runs": n, "generations": int(gens[-1]) if len(gens) else 0,
                          "final_mean": float(mean[-1]), "final_sd": float(sd[-1])}
     ax.set_xlabel("generation")
     ax.set_ylabel("best fitness (mean over runs)")
     ax.set_title(title)
     ax.grid(alpha=0.3)
-    ax.legend(loc="lower right")
+    ax.legend(loc="lower right", fontsize=8 if len(summary) > 4 else None)
     fig.tight_layout()
     fig.savefig(out, dpi=120)
     plt.close(fig)

@@ -10,6 +10,7 @@ arena file it names; never runs a simulation.
 """
 import argparse
 import csv
+import gzip
 import math
 import sys
 
@@ -83,19 +84,23 @@ def read_arena(path):
 
 def read_trajectory(path):
     meta, xs, ys, rewards = {}, [], [], []
-    try:
-        f = open(path, encoding="utf-8", newline="")
+    try:  # plain, or gzipped by the study driver (trace/*.csv.gz)
+        f = (gzip.open(path, "rt", encoding="utf-8", newline="") if path.endswith(".gz")
+             else open(path, encoding="utf-8", newline=""))
     except OSError as e:
         raise BadInput(f"{path}: cannot read: {e.strerror}")
     with f:
         body = []
-        for line in f:
-            if line.startswith("#"):
-                if ":" in line:
-                    k, v = line[1:].split(":", 1)
-                    meta[k.strip()] = v.strip()
-            else:
-                body.append(line)
+        try:
+            for line in f:
+                if line.startswith("#"):
+                    if ":" in line:
+                        k, v = line[1:].split(":", 1)
+                        meta[k.strip()] = v.strip()
+                else:
+                    body.append(line)
+        except (OSError, EOFError, UnicodeDecodeError) as e:
+            raise BadInput(f"{path}: cannot read: {e}")
     rows = csv.DictReader(body)
     for n, row in enumerate(rows, 2 + len(meta) + 1):
         try:
