@@ -610,8 +610,15 @@ def dry_run(plan, res, opts):
     print(f"\n  compute left: {fmt_time(total_left)} at {opts.rate / 1e6:.2f} M robot steps/s "
           f"(--rate; stages with finished units use their measured rate)"
           + (f", shard {opts.shard[0]}/{opts.shard[1]}" if opts.shard[1] > 1 else ""))
+    # Sizes measured on make study-quick: 70 bytes per simulation row
+    # (gzipped), 30 per trajectory step (gzipped), a training run 48 kB
+    # (best.json, best.h, config.ini) and 60 bytes per generation of log.csv.
     rows = sum(u.get("rows", 0) for u in plan["units"])
-    print(f"  implementation simulations: {rows} rows (about {rows * 70 / 1e6:.0f} MB compressed)")
+    steps = sum(u["robot_steps"] for u in plan["units"] if u["stage"] == "trace")
+    runs = sum(1 for u in plan["units"] if u["stage"] == "train")
+    sizes = (rows * 70, steps * 30, runs * (48e3 + 60 * s["generations"]))
+    print(f"  {rows} implementation simulations; results directory about {sum(sizes) / 1e6:.0f} MB "
+          f"(tables {sizes[0] / 1e6:.0f}, trajectories {sizes[1] / 1e6:.0f}, training runs {sizes[2] / 1e6:.0f})")
 
 
 # ---- main -------------------------------------------------------------------------------------
