@@ -662,6 +662,31 @@ reproduce-quick: deps $(GNP)
 analysis: deps
 	$(PYTHON) analysis/analyze.py results/$(RESULTS)
 
+# ---- the study (issue 10 item 4) -------------------------------------------------
+#
+# make study STUDY=name: the factorial study that configs/study_<name>.ini
+# declares, trained, evaluated and reported into results/<name>/ by
+# host_sim/study.py (docs/experiments.md, "The study").  Resumable unit by
+# unit: run it again after an interruption.  SHARD=I/N runs one shard (one
+# Slurm array task each); THREADS as for make train.  study-plan: the plan
+# and its compute estimate; study-report: remake the report from the files.
+STUDY ?= paper
+STUDY_FLAGS = --gnp $(GNP) $(if $(SHARD),--shard $(SHARD)) $(if $(THREADS),--threads $(THREADS))
+.PHONY: study study-quick study-plan study-report
+study: deps $(GNP)
+	$(PYTHON) host_sim/study.py configs/study_$(STUDY).ini --results results/$(STUDY) $(STUDY_FLAGS)
+# Every stage of the study's design at a small scale (configs/study_quick.ini).
+study-quick: deps $(GNP)
+	$(PYTHON) host_sim/study.py configs/study_quick.ini --results results/study-quick $(STUDY_FLAGS)
+study-plan:
+	$(PYTHON) host_sim/study.py configs/study_$(STUDY).ini --results results/$(STUDY) --dry-run
+study-report: deps
+	$(PYTHON) analysis/study_report.py results/$(STUDY)
+# The report on a small fixed results directory (tests/data/study_small), and
+# the driver: its plan, --list, refusals, shards, an interrupted run resumed.
+TEST_SCRIPTS += tests/test_study_report.sh tests/test_study_driver.sh
+TEST_PREREQS += $(GNP)
+
 # ---- reports ------------------------------------------------------------------
 
 $(B)/host/tools/gnp_sizes: tests/gnp_sizes.c $(B)/host/libgnp.a

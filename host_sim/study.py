@@ -595,7 +595,7 @@ def dry_run(plan, res, opts):
           f"(Holm), {len([h for h in plan['hypotheses'] if h['family'] == 'secondary'])} secondary")
     exists = os.path.exists(res.p("plan.json"))
     rates = measured_rates(res) if exists else {}
-    print(f"\n  {'stage':7s} {'units':>6s} {'done':>6s} {'robot steps':>12s} {'left':>12s} {'est. time left':>16s}")
+    print(f"\n  {'stage':7s} {'units':>6s} {'done':>6s} {'robot steps':>14s} {'left':>14s} {'est. time left':>16s}")
     total_left = 0.0
     for stage in STAGES:
         units = [u for u in plan["units"] if u["stage"] == stage and in_shard(u, opts.shard)]
@@ -605,7 +605,7 @@ def dry_run(plan, res, opts):
         rate = rates.get(stage, opts.rate)
         t = left / rate
         total_left += t
-        print(f"  {stage:7s} {len(units):6d} {len(done):6d} {steps:12.3g} {left:12.3g} {fmt_time(t):>16s}"
+        print(f"  {stage:7s} {len(units):6d} {len(done):6d} {steps:14d} {left:14d} {fmt_time(t):>16s}"
               + (f"  (measured {rate / 1e6:.2f} M/s)" if stage in rates else ""))
     print(f"\n  compute left: {fmt_time(total_left)} at {opts.rate / 1e6:.2f} M robot steps/s "
           f"(--rate; stages with finished units use their measured rate)"
@@ -703,4 +703,8 @@ def main(argv):
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
+    try:
+        sys.exit(main(sys.argv[1:]))
+    except BrokenPipeError:  # --list | head: the reader has what it wanted
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        sys.exit(0)
