@@ -80,6 +80,14 @@ ls "$r"/train/A_noisy/run01 | tr '\n' ' ' | grep -qx "best.h best.json config.in
 study "$small" --results "$r" >/dev/null 2>"$dir/err" || fail "a rerun of a finished study failed"
 ! grep -q "units to run" "$dir/err" || { cat "$dir/err"; fail "a rerun of a finished study ran units"; }
 
+# The plan merges plain GNP's cells because they run the same simulations:
+# it neither explores, learns nor reads Q.  Check that it still does not.
+g=$r/train/GNP_noisy/run01/best.json
+"$B/gnp" eval -a host_sim/arenas/maze.arena -r 2 -n 300 --epsilon 0.01 --alpha 0.1 -o "$dir/g1.csv" "$g" 2>/dev/null &&
+    "$B/gnp" eval -a host_sim/arenas/maze.arena -r 2 -n 300 --epsilon 0.15 --alpha 0 --reset-q \
+        -o "$dir/g2.csv" "$g" 2>/dev/null || fail "gnp eval of a plain GNP genome failed"
+cmp -s "$dir/g1.csv" "$dir/g2.csv" || fail "plain GNP's grid cells no longer run the same simulations"
+
 # ---- a training run killed half-way resumes -------------------------------------
 # One condition's first run, long enough to be caught between checkpoints
 # (every 10 generations): shard 0/4 runs only unit 0 of the training stage.
