@@ -28,12 +28,14 @@ exit status 2.
 """
 
 import argparse
+import calendar
 import csv
 import itertools
 import json
 import math
 import os
 import sys
+import time
 
 import numpy as np
 
@@ -437,6 +439,9 @@ def compute(st):
         if f:
             s["first"] = min(s["first"] or f, f)
             s["last"] = max(s["last"] or f, f)
+            end = calendar.timegm(time.strptime(f, "%Y-%m-%dT%H:%M:%SZ"))
+            s["start_s"] = min(s.get("start_s", end), end - float(m.get("wall_s", 0.0)))
+            s["end_s"] = max(s.get("end_s", end), end)
     for s in stages.values():
         s["hosts"], s["commits"] = sorted(s["hosts"]), sorted(s["commits"])
         s["rate"] = s["robot_steps"] / s["seconds"] if s["seconds"] > 0 else None
@@ -766,8 +771,12 @@ def md_compute(res):
         rate = f"{s['rate']:.3g}" if s["rate"] else "-"
         out.append(f"| {stage} | {s['units']} | {s['seconds']:.0f} | {s['robot_steps']:.4g} | {rate} | "
                    f"{s['first']} | {s['last']} | {' '.join(s['hosts'])} | {' '.join(s['commits'])} |")
+    spans = [s for s in res["compute"].values() if "start_s" in s]
+    span = max(s["end_s"] for s in spans) - min(s["start_s"] for s in spans) if spans else 0.0
     out += ["", f"Total: {total:.0f} s ({total / 3600:.2f} h) of unit time. Training time is `gnp train`'s own "
-                "count (log.csv `seconds`, across resumes); the other stages' is the driver's wall time per unit."]
+                "count (log.csv `seconds`, across resumes); the other stages' is the driver's wall time per unit. "
+                f"From the first unit's start to the last one's end: {span:.0f} s ({span / 3600:.2f} h), "
+                "pauses between sittings included."]
     return out
 
 
@@ -814,7 +823,8 @@ def write_report(st, res, figs, out):
           "Declared in the study file before the study ran. The primary ones are one family, Holm-corrected at "
           "5 %, each p in its declared direction (one-tailed for greater / less); the secondary ones are "
           "exploratory, with raw p. The unit is the training run. Differences between conditions: Welch; "
-          "gains (on minus off, the same genomes): paired t; gain differences: Welch on the per-run gains.", ""]
+          "gains (on minus off, the same genomes): paired t, with g_z (mean / sd of the differences); gain "
+          "differences: Welch on the per-run gains.", ""]
     L += md_hypotheses(res) + [""]
     L += ["### Power of the primary comparisons", "",
           "From the noncentral t with the observed sds: the power to detect the observed effect (a function of "
@@ -845,13 +855,14 @@ def write_report(st, res, figs, out):
         if f:
             L += [f"![Figure 7, {arena}](figures/{os.path.basename(f)})", ""]
     L += ["## Figure 8: training", "", "![Figure 8](figures/fig8.png)", "",
-          "Mean over runs of the best fitness per generation, +-1 sd (dark) and min..max (light).", "",
+          "Mean over runs of the best fitness per generation, with a band of +-1 sd across runs; colour by "
+          "case, line style by learning signal (solid noisy, dashed clean, dotted median3).", "",
           "| condition | final best fitness: mean +- sd (n) |", "|---|---|"]
     L += [f"| {t['condition']} | {fmt(t['mean'])} +- {fmt(t['sd'])} ({t['n']}) |" for t in res["training"]]
     L += ["", "## Compute", ""] + md_compute(res) + [""]
     L += ["## Files", "", "`summary.json` (every number), `tables/*.csv` (full precision), `figures/*.png`.", ""]
     with open(out, "w") as f:
-        f.write("\n".join(L))
+        f.write("\n".join(L) + "\n")
 
 
 # ---- main ------------------------------------------------------------------------------------------
