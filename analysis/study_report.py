@@ -406,6 +406,21 @@ def behaviour(st):
             for arena in st.impl + ["all"] + st.refs for c in st.order for m in BEHAVIOUR]
 
 
+def grid_runs(st):
+    """Every condition in every cell, arena and metric: n, mean, sd over
+    runs, and the per-run values themselves (run 1 first)."""
+    return [{"condition": c, "arena": arena, "cell": cell, "metric": m, "unit": unit_of(st, c, arena, cell),
+             **gnp_stats.describe(v), "runs": " ".join(repr(float(x)) for x in v)}
+            for c in st.order for arena in st.impl + ["all"] + st.refs for cell in st.plan["grid"]["cells"]
+            for m in METRICS for v in [st.values(c, arena, cell, m)]]
+
+
+def unit_of(st, c, arena, cell):
+    if arena == "all":
+        return "mean over " + " ".join(st.conds[c]["cells"][a][cell] for a in st.impl)
+    return st.conds[c]["cells"][arena][cell]
+
+
 def training(st):
     return [{"condition": c, **gnp_stats.describe(st.finals[c])} for c in st.order]
 
@@ -612,6 +627,8 @@ def write_tables(res, outdir):
     write_csv(os.path.join(outdir, "behaviour.csv"), res["behaviour"],
               ["arena", "condition", "metric", "n", "mean", "sd"])
     write_csv(os.path.join(outdir, "training.csv"), res["training"], ["condition", "n", "mean", "sd"])
+    write_csv(os.path.join(outdir, "grid_runs.csv"), res["grid_runs"],
+              ["condition", "arena", "cell", "metric", "unit", "n", "mean", "sd", "runs"])
     hyp = [{"id": h["id"], "family": h["family"], "kind": h["kind"], "direction": h["direction"],
             "metric": h["metric"], "arena": h.get("arena"), **{k: h["result"].get(k) for k in
                                                               COMP_COLS + ["p", "p_holm"]},
@@ -860,7 +877,9 @@ def write_report(st, res, figs, out):
           "| condition | final best fitness: mean +- sd (n) |", "|---|---|"]
     L += [f"| {t['condition']} | {fmt(t['mean'])} +- {fmt(t['sd'])} ({t['n']}) |" for t in res["training"]]
     L += ["", "## Compute", ""] + md_compute(res) + [""]
-    L += ["## Files", "", "`summary.json` (every number), `tables/*.csv` (full precision), `figures/*.png`.", ""]
+    L += ["## Files", "", "`summary.json` (every number), `tables/*.csv` (full precision; `grid_runs.csv`: every "
+          "condition in every cell, arena and metric, n, mean, sd and the per-run values, with the unit that ran "
+          "it), `figures/*.png`.", ""]
     with open(out, "w") as f:
         f.write("\n".join(L) + "\n")
 
@@ -873,7 +892,8 @@ def analyze(results):
     res = {"hypotheses": hypotheses(st)}
     rows, comps = table3(st)
     res.update(table3={"rows": rows, "comparisons": comps}, grid=grid_diffs(st), gains=gains(st),
-               behaviour=behaviour(st), training=training(st), best=best_genomes(st), compute=compute(st))
+               behaviour=behaviour(st), training=training(st), best=best_genomes(st), compute=compute(st),
+               grid_runs=grid_runs(st))
     figdir = os.path.join(results, "figures")
     os.makedirs(figdir, exist_ok=True)
     arenas = st.impl + ["all"] + st.refs

@@ -25,7 +25,7 @@ r=$dir/r
 
 # ---- every output ----------------------------------------------------------
 for f in REPORT.md summary.json tables/table3_runs.csv tables/table3_comparisons.csv tables/grid_b_minus_a.csv \
-    tables/learning_gain.csv tables/behaviour.csv tables/training.csv tables/hypotheses.csv \
+    tables/learning_gain.csv tables/behaviour.csv tables/training.csv tables/hypotheses.csv tables/grid_runs.csv \
     figures/fig8.png figures/gain.png figures/behaviour.png figures/grid_implementation.png \
     figures/grid_all.png figures/grid_training_ref.png figures/fig7_implementation.png \
     figures/fig7_training_ref.png; do
