@@ -72,6 +72,10 @@ help:
 	@echo "make reproduce-quick every stage of it at a small scale (a few minutes)"
 	@echo "make analysis        remake tables, figures and REPORT.md of results/RESULTS"
 	@echo "make behaviour       does GENOME follow walls? metrics per start, trajectories"
+	@echo "make study           the factorial study of configs/study_STUDY.ini into results/STUDY"
+	@echo "make study-quick     every stage of the study at a small scale (under a minute)"
+	@echo "make study-plan      the study's plan, units and compute estimate (STUDY)"
+	@echo "make study-report    remake the study's report from results/STUDY"
 	@echo "make sim-plots       the simulator's documentation figures"
 	@echo "make arena-plots     every arena with its start poses (docs/img/arenas.png)"
 	@echo "make firmware-lib    the core for the host and for Cortex-M0+, with sizes"
@@ -685,6 +689,31 @@ behaviour: deps $(GNP)
 	@echo "behaviour: trajectories in $(B)/behaviour/$(GENOME).png"
 	@# A goal not met is a finding (exit 1 of behaviour.py), not a failure of make.
 	$(Q)$(PYTHON) analysis/behaviour.py $(B)/behaviour/$(GENOME).csv || [ $$? -eq 1 ]
+
+# ---- the study (issue 10 item 4) -------------------------------------------------
+#
+# make study STUDY=name: the factorial study that configs/study_<name>.ini
+# declares, trained, evaluated and reported into results/<name>/ by
+# host_sim/study.py (docs/experiments.md, "The study").  Resumable unit by
+# unit: run it again after an interruption.  SHARD=I/N runs one shard (one
+# Slurm array task each); THREADS as for make train.  study-plan: the plan
+# and its compute estimate; study-report: remake the report from the files.
+STUDY ?= paper
+STUDY_FLAGS = --gnp $(GNP) $(if $(SHARD),--shard $(SHARD)) $(if $(THREADS),--threads $(THREADS))
+.PHONY: study study-quick study-plan study-report
+study: deps $(GNP)
+	$(PYTHON) host_sim/study.py configs/study_$(STUDY).ini --results results/$(STUDY) $(STUDY_FLAGS)
+# Every stage of the study's design at a small scale (configs/study_quick.ini).
+study-quick: deps $(GNP)
+	$(PYTHON) host_sim/study.py configs/study_quick.ini --results results/study-quick $(STUDY_FLAGS)
+study-plan:
+	$(PYTHON) host_sim/study.py configs/study_$(STUDY).ini --results results/$(STUDY) --dry-run
+study-report: deps
+	$(PYTHON) analysis/study_report.py results/$(STUDY)
+# The report on a small fixed results directory (tests/data/study_small), and
+# the driver: its plan, --list, refusals, shards, an interrupted run resumed.
+TEST_SCRIPTS += tests/test_study_report.sh tests/test_study_driver.sh
+TEST_PREREQS += $(GNP)
 
 # ---- reports ------------------------------------------------------------------
 
