@@ -29,8 +29,11 @@ msg       = @true
 endif
 
 # Debian packages the project needs (make deps installs the missing ones).
+# libnewlib-arm-none-eabi is only a Recommends of gcc-arm-none-eabi, which
+# --no-install-recommends drops: the core needs no libc, but
+# tests/test_check_nomalloc.sh compiles an object that includes <stdio.h>.
 DEPS_PKGS := libbox2d-dev libcmocka-dev libcjson-dev libinih-dev qemu-system-arm \
-             gcc-arm-none-eabi gcc-riscv64-unknown-elf python3-matplotlib python3-scipy python3-numpy graphviz \
+             gcc-arm-none-eabi libnewlib-arm-none-eabi gcc-riscv64-unknown-elf python3-matplotlib python3-scipy python3-numpy graphviz \
              fonts-dejavu-core valgrind
 
 # The firmware core's flags (STYLE.md): C99, warnings as errors.
