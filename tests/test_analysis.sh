@@ -9,6 +9,10 @@ PYTHON=${PYTHON:-/usr/bin/python3}
 dir=${TMPDIR:-/tmp}/gnp_analysis_$$
 trap 'rm -rf "$dir"' EXIT
 fail() { echo "test_analysis: $*" >&2; exit 1; }
+# analyze.py draws the genomes with Graphviz's dot when it can and keeps
+# the .dot alone when not; make deps installs it, so here the drawings are
+# required.
+tests/need_tools.sh test_analysis "$PYTHON" dot || exit 1
 
 mkdir -p "$dir"
 cp -r tests/data/results_small "$dir/r"
@@ -17,7 +21,8 @@ cp -r tests/data/results_small "$dir/r"
 for f in table3.csv table3.md fig7.png fig8.png genome_A.dot genome_B.dot REPORT.md summary.json; do
     [ -s "$dir/r/$f" ] || fail "$f not written"
 done
-for f in fig7.png fig8.png; do
+for f in fig7.png fig8.png genome_A.png genome_B.png; do
+    [ -s "$dir/r/$f" ] || fail "$f not written: $(cat "$dir/err")"
     [ "$(head -c 4 "$dir/r/$f" | od -An -c | tr -d ' ')" = "211PNG" ] || fail "$f is not a PNG"
 done
 

@@ -6,9 +6,11 @@ dir=${TMPDIR:-/tmp}/gnp_check_$$
 mkdir -p "$dir"
 trap 'rm -rf "$dir"' EXIT
 fail() { echo "test_check_nomalloc: $*" >&2; exit 1; }
+tests/need_tools.sh test_check_nomalloc arm-none-eabi-gcc arm-none-eabi-nm || exit 1
 
+# The bad object includes <stdio.h>: newlib's headers (libnewlib-arm-none-eabi).
 arm-none-eabi-gcc -mcpu=cortex-m0plus -mthumb -Os -c tests/data/forbidden.c -o "$dir/bad.o" ||
-    fail "cannot build the bad object"
+    fail "cannot build the bad object (no newlib headers for arm-none-eabi-gcc? run make deps)"
 if tests/check_nomalloc.sh arm-none-eabi-nm "$dir/bad.o" 2>"$dir/err"; then
     fail "accepted an object that calls malloc"
 fi

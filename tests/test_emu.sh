@@ -30,6 +30,8 @@ failures=0
 checks=0
 fail() { echo "test_emu: FAIL: $*" >&2; failures=$((failures + 1)); }
 ok() { checks=$((checks + 1)); }
+tests/need_tools.sh test_emu "$QEMU" arm-none-eabi-nm arm-none-eabi-objdump arm-none-eabi-size \
+    "$PYTHON" timeout || exit 1
 
 machine_of() { case $1 in microbit) echo microbit ;; mps2) echo mps2-an385 ;; esac; }
 

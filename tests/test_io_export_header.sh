@@ -13,6 +13,7 @@ GNP=$PWD/$B/gnp
 dir=$(mktemp -d "${TMPDIR:-/tmp}/gnp_io_export.XXXXXX")
 trap 'rm -rf "$dir"' EXIT
 fail() { echo "test_io_export_header: $*" >&2; exit 1; }
+tests/need_tools.sh test_io_export_header "$CC" "$ARM_CC" || exit 1
 
 # ---- export, compile strictly, run, compare with the host ------------------
 for g in good_61 good_small; do

@@ -11,6 +11,7 @@ PYTHON=${PYTHON:-/usr/bin/python3}
 dir=$(mktemp -d "${TMPDIR:-/tmp}/gnp_sim_cli.XXXXXX")
 trap 'rm -rf "$dir"' EXIT
 fail() { echo "test_sim_cli: $*" >&2; exit 1; }
+tests/need_tools.sh test_sim_cli "$PYTHON" || exit 1
 WF=genomes/wall_follower.json
 
 # ---- a good run ---------------------------------------------------------------
