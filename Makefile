@@ -1,25 +1,79 @@
 # GNP-TSRL: one plain Makefile.  `make help` lists the targets.
 #
 # Products:
+#   build/gnp             the gnp program (simulator, trainer, export, traces)
 #   build/host/libgnp.a   the firmware core for the host (simulator, trainer)
 #   build/test/libgnp.a   the same core with sanitizers, for the unit tests
-#   build/arm/libgnp.a    the core for Cortex-M0+ (-Os -mthumb)
 #   build/small/...       the unit tests against a small-limits core
+#   build/arm/libgnp.a    the core for Cortex-M0+ (-Os -mthumb)
+#   build/fw/...          firmware images: the robot's and QEMU's (docs/firmware.md)
+#
+# The file reads top-down: the settings a user may override, then every
+# other name (packages, flags, sources, products, test lists), then the
+# rules, one section per area.  Make expands a rule's prerequisites when it
+# reads the rule, so a name used there before its definition is silently
+# empty and the target loses its dependency: every name is defined above
+# the first rule.  Nothing is decided by probing the machine when make reads
+# this file: a missing tool is a failure of the target that needs it, with
+# a message, never a test left out (docs/build.md).
 
-# ---- settings ---------------------------------------------------------------
+# ==== user settings: override on the command line (make train PRESET=case_b) ====
 
+# Tools.
 CC       ?= cc
 CXX      ?= c++
 AR       ?= ar
+NM       ?= nm
 ARM_CC   ?= arm-none-eabi-gcc
 ARM_AR   ?= arm-none-eabi-ar
 ARM_SIZE ?= arm-none-eabi-size
 ARM_NM   ?= arm-none-eabi-nm
-NM       ?= nm
+RV_CC    ?= riscv64-unknown-elf-gcc
+RV_SIZE  ?= riscv64-unknown-elf-size
+QEMU     ?= qemu-system-arm
+CLANG    ?= clang
+# Debian's own python3: Debian's matplotlib and scipy install for it, not
+# for a python3 that comes earlier on PATH (pyenv).
 PYTHON   ?= /usr/bin/python3
+
+# Where everything is built (B=DIR builds elsewhere); V=1 shows the full
+# command lines.
 B        := build
-# make V=1 shows the full command lines.
 V        ?= 0
+
+# make train (docs/training.md): configs/$(PRESET).ini; the others override
+# the preset when set; RUN is the run directory (default runs/<preset>-<date>).
+PRESET      ?= default
+GENERATIONS ?=
+POPULATION  ?=
+SEED        ?=
+THREADS     ?=
+RUN         ?=
+
+# make firmware and firmware-bench (docs/firmware.md): the genome compiled in.
+GENOME   ?= trained
+GENOME_H ?= genomes/$(GENOME).h
+
+# make reproduce, reproduce-quick, analysis (docs/experiments.md): the
+# results directory results/$(RESULTS) and the scale (empty: the defaults of
+# host_sim/reproduce.sh; GENERATIONS, POPULATION, SEED, THREADS as above).
+RESULTS           ?= paper
+CASES             ?=
+RUNS              ?=
+REPS              ?=
+IMPL_STEPS        ?=
+TRAIN_TRACE_STEPS ?=
+
+# make bench: episodes timed, and episodes run under callgrind.
+BENCH_EPISODES    ?= 200
+BENCH_CG_EPISODES ?= 50
+# make firmware-bench: steps of each synthetic trace.
+FW_BENCH_STEPS    ?= 20000
+# make fuzz-io-genome: seconds of fuzzing.
+FUZZ_SECONDS      ?= 60
+
+# ==== END OF USER SETTINGS ====
+
 ifeq ($(V),0)
 Q        := @
 msg       = @printf '  %-6s %s\n' $(1) $(2)
@@ -28,13 +82,43 @@ Q        :=
 msg       = @true
 endif
 
-# Debian packages the project needs (make deps installs the missing ones).
+# ---- Debian packages ------------------------------------------------------------
+#
+# make deps installs DEPS_PKGS: everything make test and make train need,
+# and every target shares.  A package that one target alone needs is
+# installed by that target, with the same check: valgrind (bench), clang
+# and its fuzzer runtime (fuzz-io-genome).
 # libnewlib-arm-none-eabi is only a Recommends of gcc-arm-none-eabi, which
 # --no-install-recommends drops: the core needs no libc, but
 # tests/test_check_nomalloc.sh compiles an object that includes <stdio.h>.
-DEPS_PKGS := libbox2d-dev libcmocka-dev libcjson-dev libinih-dev qemu-system-arm \
-             gcc-arm-none-eabi libnewlib-arm-none-eabi gcc-riscv64-unknown-elf python3-matplotlib python3-scipy python3-numpy graphviz \
-             fonts-dejavu-core valgrind
+
+DEPS_PKGS  := libbox2d-dev libcmocka-dev libcjson-dev libinih-dev qemu-system-arm \
+              gcc-arm-none-eabi libnewlib-arm-none-eabi gcc-riscv64-unknown-elf \
+              python3-matplotlib python3-scipy python3-numpy graphviz fonts-dejavu-core
+BENCH_PKGS := valgrind
+FUZZ_PKGS  := clang libclang-rt-dev
+
+# $(call need_pkgs,WHO,PACKAGES), a recipe line: quick when everything is
+# present (one dpkg-query per package).  As root it installs what is missing
+# (running apt-get update when that fails, as on a machine whose package
+# lists are empty); otherwise it prints the exact command and fails.
+need_pkgs = missing=$$(for p in $(2); do \
+	      dpkg-query -W -f='$${db:Status-Status}\n' $$p 2>/dev/null | grep -qx installed || echo $$p; \
+	    done); \
+	    if [ -n "$$missing" ]; then \
+	      missing=$$(echo $$missing); \
+	      if [ "$$(id -u)" != 0 ]; then \
+	        echo "$(1): missing Debian packages: $$missing" >&2; \
+	        echo "run: sudo apt-get update && sudo apt-get install -y $$missing" >&2; exit 1; \
+	      fi; \
+	      echo "$(1): installing $$missing" >&2; \
+	      export DEBIAN_FRONTEND=noninteractive; \
+	      apt-get install -y -q --no-install-recommends $$missing >/dev/null 2>&1 || \
+	        { apt-get update -q >/dev/null && apt-get install -y -q --no-install-recommends $$missing; } || \
+	        exit 1; \
+	    fi
+
+# ---- flags ------------------------------------------------------------------------
 
 # The firmware core's flags (STYLE.md): C99, warnings as errors.
 STRICT   := -std=c99 -pedantic -Wall -Wextra -Wconversion -Wshadow \
@@ -43,10 +127,7 @@ STRICT   := -std=c99 -pedantic -Wall -Wextra -Wconversion -Wshadow \
 HOST_FP  := -ffp-contract=off -fno-fast-math
 SAN      := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 DEPFLAGS  = -MMD -MP
-
 FW_INC   := -Ifirmware/include
-FW_SRCS  := firmware/src/gnp_rng.c firmware/src/gnp_fuzzy.c firmware/src/gnp_reward.c \
-            firmware/src/gnp_genome.c firmware/src/gnp_agent.c
 
 HOST_CFLAGS := $(STRICT) -O2 -g $(HOST_FP) $(FW_INC)
 TEST_CFLAGS := $(STRICT) -O1 -g $(HOST_FP) $(SAN) $(FW_INC)
@@ -54,391 +135,74 @@ ARM_CFLAGS  := $(STRICT) -mcpu=cortex-m0plus -mthumb -Os -ffunction-sections \
                -fdata-sections -ffreestanding -fstack-usage $(FW_INC)
 # The small-limits build shakes out edge cases of the capacities.
 SMALL_DEFS  := -DGNP_MAX_NODES=6 -DGNP_SUBNODES=3 -DGNP_CONNECTIONS=1
-
-# $$(VAR) in prerequisites: lists that later sections extend.
-.SECONDEXPANSION:
-# Keep intermediate objects (test .o files) so a second make test rebuilds nothing.
-.SECONDARY:
-.PHONY: all help deps test unit-test firmware-lib check-nomalloc sizes clean
-all: firmware-lib gnp
-
-help:
-	@echo "make deps            install the Debian packages the project needs"
-	@echo "make test            build and run every test (ends with 'N passed, N failed')"
-	@echo "make train           train a controller (PRESET GENERATIONS POPULATION SEED THREADS RUN)"
-	@echo "make gnp             the gnp program (build/gnp; gnp --help lists its commands)"
-	@echo "make firmware        robot and emulator images for GENOME (default trained), sizes, stack"
-	@echo "make emu-test        replay traces on the host and under QEMU, compare byte for byte"
-	@echo "make firmware-bench  instructions per control step on the emulated Cortex-M0 / M3"
-	@echo "make bench           simulator robot-steps/s and callgrind instructions per step"
-	@echo "make reproduce       the paper's experiment into results/RESULTS (RUNS GENERATIONS ...)"
-	@echo "make reproduce-quick every stage of it at a small scale (a few minutes)"
-	@echo "make analysis        remake tables, figures and REPORT.md of results/RESULTS"
-	@echo "make sim-plots       the simulator's documentation figures"
-	@echo "make firmware-lib    the core for the host and for Cortex-M0+, with sizes"
-	@echo "make check-nomalloc  fail if the core uses heap, stdio, floats or mutable globals"
-	@echo "make sizes           agent RAM (sizeof) and the Cortex-M0+ library size"
-	@echo "make fuzz-io-genome  libFuzzer on the genome file reader (FUZZ_SECONDS)"
-	@echo "make clean           remove build/"
-	@echo "V=1 shows full command lines; B=DIR builds elsewhere than build/"
-
-# ---- deps -------------------------------------------------------------------
-
-# Quick when everything is present: one dpkg-query.  As root, installs what
-# is missing (running apt-get update once if the package lists are empty);
-# otherwise prints the exact command and fails.
-deps:
-	@missing=$$(for p in $(DEPS_PKGS); do \
-	    dpkg-query -W -f='$${db:Status-Status}\n' $$p 2>/dev/null | grep -qx installed || echo $$p; \
-	  done); \
-	if [ -z "$$missing" ]; then exit 0; fi; \
-	missing=$$(echo $$missing); \
-	if [ "$$(id -u)" != 0 ]; then \
-	  echo "missing Debian packages: $$missing" >&2; \
-	  echo "run: sudo apt-get update && sudo apt-get install -y $$missing" >&2; exit 1; \
-	fi; \
-	echo "deps: installing $$missing" >&2; \
-	export DEBIAN_FRONTEND=noninteractive; \
-	apt-get install -y -q --no-install-recommends $$missing >/dev/null 2>&1 || \
-	  { apt-get update -q >/dev/null && apt-get install -y -q --no-install-recommends $$missing; }
-
-# ---- the firmware core --------------------------------------------------------
-
-FW_HOST_OBJS  := $(FW_SRCS:%.c=$(B)/host/%.o)
-FW_TEST_OBJS  := $(FW_SRCS:%.c=$(B)/test/%.o)
-FW_SMALL_OBJS := $(FW_SRCS:%.c=$(B)/small/%.o)
-FW_ARM_OBJS   := $(FW_SRCS:%.c=$(B)/arm/%.o)
-
-$(B)/host/%.o: %.c
-	@mkdir -p $(@D)
-	$(call msg,CC-host,$<)
-	$(Q)$(CC) $(HOST_CFLAGS) $(DEPFLAGS) -c $< -o $@
-
-$(B)/test/%.o: %.c
-	@mkdir -p $(@D)
-	$(call msg,CC-test,$<)
-	$(Q)$(CC) $(TEST_CFLAGS) $(DEPFLAGS) -c $< -o $@
-
-$(B)/small/%.o: %.c
-	@mkdir -p $(@D)
-	$(call msg,CC-small,$<)
-	$(Q)$(CC) $(TEST_CFLAGS) $(SMALL_DEFS) $(DEPFLAGS) -c $< -o $@
-
-$(B)/arm/%.o: %.c
-	@mkdir -p $(@D)
-	$(call msg,CC-arm,$<)
-	$(Q)$(ARM_CC) $(ARM_CFLAGS) $(DEPFLAGS) -c $< -o $@
-
-$(B)/host/libgnp.a: $(FW_HOST_OBJS)
-	$(Q)$(AR) rcs $@ $^
-$(B)/test/libgnp.a: $(FW_TEST_OBJS)
-	$(Q)$(AR) rcs $@ $^
-$(B)/small/libgnp.a: $(FW_SMALL_OBJS)
-	$(Q)$(AR) rcs $@ $^
-$(B)/arm/libgnp.a: $(FW_ARM_OBJS)
-	$(Q)$(ARM_AR) rcs $@ $^
-
-firmware-lib: $(B)/host/libgnp.a $(B)/arm/libgnp.a
-	@echo "Cortex-M0+ core library (-Os), bytes:"
-	@$(ARM_SIZE) -t $(B)/arm/libgnp.a | awk 'NR==1 || /TOTALS/'
-
-# Heap, stdio, soft-float routines and writable file-scope data are all
-# forbidden in the core (tests/check_nomalloc.sh says how they are found).
-check-nomalloc: $(B)/host/libgnp.a $(B)/arm/libgnp.a
-	$(Q)tests/check_nomalloc.sh $(ARM_NM) $(B)/arm/libgnp.a
-	$(Q)tests/check_nomalloc.sh $(NM) $(B)/host/libgnp.a
-	@echo "check-nomalloc: ok (no heap, stdio, floating point or mutable globals in the core)"
-
-# ---- tests --------------------------------------------------------------------
-#
-# Every area appends to these: TEST_BINS (cmocka binaries, built by `make
-# test`), TEST_SCRIPTS (shell checks, run after them; they see B in their
-# environment) and TEST_PREREQS (anything else the scripts need built).
-# tests/run.sh counts them all into the final "N passed, N failed".
-
 CMOCKA_LIBS := -lcmocka
-CORE_TESTS  := fixed rng fuzzy reward sarsa genome agent
-TEST_BINS   := $(CORE_TESTS:%=$(B)/test/tests/test_%)
-# The small-limits build runs the core's tests again with other capacities.
-TEST_BINS   += $(CORE_TESTS:%=$(B)/small/tests/test_%)
-TEST_SCRIPTS := tests/test_check_nomalloc.sh
-TEST_PREREQS := $(B)/arm/libgnp.a
 
-$(B)/test/tests/test_%: $(B)/test/tests/test_%.o $(B)/test/tests/gnp_test_util.o $(B)/test/libgnp.a
-	$(call msg,LINK,$@)
-	$(Q)$(CC) $(SAN) $^ $(CMOCKA_LIBS) -lm -o $@
-$(B)/small/tests/test_%: $(B)/small/tests/test_%.o $(B)/small/tests/gnp_test_util.o $(B)/small/libgnp.a
-	$(call msg,LINK,$@)
-	$(Q)$(CC) $(SAN) $^ $(CMOCKA_LIBS) -lm -o $@
-
-# Test files are not held to the core's strict prototype rules (cmocka's
-# test functions are static; its headers need stdarg/setjmp first).
-$(B)/test/tests/%.o: TEST_CFLAGS += -Itests -Ihost_sim -Wno-missing-prototypes
-$(B)/small/tests/%.o: TEST_CFLAGS += -Itests -Wno-missing-prototypes
-
-unit-test: $$(TEST_BINS) $$(TEST_PREREQS)
-
-test: deps
-	@$(MAKE) --no-print-directory unit-test check-nomalloc sizes
-	@B=$(B) PYTHON=$(PYTHON) tests/run.sh $(TEST_BINS) $(TEST_SCRIPTS)
-
-# ---- host_sim: shared rules -----------------------------------------------------
-#
 # Host code (simulator, trainer, CLI) is C11 plus one C++ bridge to Box2D.
-# It is built twice like the core: $(B)/host (optimised, for the programs)
-# and $(B)/test (sanitizers, for the tests).  Each area below appends its
-# sources to HOST_SRCS (C) or HOST_CXX_SRCS (C++) and its libraries to
-# HOST_LIBS; the gnp program links them all with the core.
-
-HOST_WARN   := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Werror
+HOST_WARN       := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Werror
 HOST_SIM_CFLAGS := -std=c11 -D_POSIX_C_SOURCE=200809L $(HOST_WARN) -pthread $(FW_INC) -Ihost_sim
 CXXFLAGS_HOST   := -std=c++17 -Wall -Wextra -Wshadow -Werror $(HOST_FP) -Ihost_sim $(FW_INC)
-$(B)/host/host_sim/%.o: HOST_CFLAGS := $(HOST_SIM_CFLAGS) -O2 -g $(HOST_FP)
-$(B)/test/host_sim/%.o: TEST_CFLAGS := $(HOST_SIM_CFLAGS) -O1 -g $(HOST_FP) $(SAN)
+# The determinism test at -O0 and -O2; the arena files the simulator's tests
+# load, and the bad ones the parser must reject.
+SIM_TEST_DEFS := -DSIM_ARENA_DIR='"host_sim/arenas"' -DSIM_BAD_ARENA_DIR='"tests/data/arenas"'
+SIM_DET_FLAGS := -std=c11 -D_POSIX_C_SOURCE=200809L $(HOST_WARN) -Wno-missing-prototypes -pthread \
+                 $(HOST_FP) -g $(FW_INC) -Ihost_sim -Itests $(SIM_TEST_DEFS)
 
-$(B)/host/%.o: %.cpp
-	@mkdir -p $(@D)
-	$(call msg,CXX,$<)
-	$(Q)$(CXX) $(CXXFLAGS_HOST) -O2 -g $(DEPFLAGS) -c $< -o $@
-$(B)/test/%.o: %.cpp
-	@mkdir -p $(@D)
-	$(call msg,CXX-test,$<)
-	$(Q)$(CXX) $(CXXFLAGS_HOST) -O1 -g $(SAN) $(DEPFLAGS) -c $< -o $@
+# ---- sources ------------------------------------------------------------------------
 
-HOST_SRCS     :=
-HOST_CXX_SRCS :=
-HOST_LIBS     := -lm -pthread
+FW_SRCS  := firmware/src/gnp_rng.c firmware/src/gnp_fuzzy.c firmware/src/gnp_reward.c \
+            firmware/src/gnp_genome.c firmware/src/gnp_agent.c
+PORT     := firmware/port
 
-# ---- host_sim: simulator (host_sim/sim) -----------------------------------------
-#
-# Box2D 2.4.1 behind a C API (sim_box2d.cpp is the only C++ file), the Khepera
-# robot, IR sensors, arena files, the episode runner and the thread pool
-# (docs/simulator.md).  `make bench` measures the paper's workload.
-
+# Box2D 2.4.1 behind a C API (sim_box2d.cpp is the only C++ file), the
+# Khepera robot, IR sensors, arena files, the episode runner and the thread
+# pool (docs/simulator.md).
 SIM_SRCS     := host_sim/sim/sim_rng.c host_sim/sim/sim_robot.c host_sim/sim/sim_ir.c \
                 host_sim/sim/sim_arena.c host_sim/sim/sim_world.c host_sim/sim/sim_episode.c \
                 host_sim/sim/sim_batch.c
 SIM_CXX_SRCS := host_sim/sim/sim_box2d.cpp
-HOST_SRCS     += $(SIM_SRCS) host_sim/cli/cmd_run.c host_sim/cli/cmd_bench.c
-HOST_CXX_SRCS += $(SIM_CXX_SRCS)
-HOST_LIBS     += -lbox2d
+# Genome files are JSON read with cJSON; export writes the C header the
+# firmware compiles in (docs/genome-format.md).
+IO_SRCS      := host_sim/io/io_file.c host_sim/io/io_genome.c host_sim/io/io_export.c
+# The genetic algorithm (docs/training.md); settings are INI files read with libinih.
+GA_SRCS      := host_sim/ga/ga_rand.c host_sim/ga/ga_config.c host_sim/ga/ga_ops.c \
+                host_sim/ga/ga_population.c host_sim/ga/ga_log.c host_sim/ga/ga_checkpoint.c \
+                host_sim/ga/ga_eval.c host_sim/ga/ga_train.c
+# The trace/replay code the firmware images and the gnp record / replay
+# commands share.
+PORT_SHARED  := $(PORT)/gnp_control.c $(PORT)/gnp_trace.c $(PORT)/gnp_replay.c
+
+# The gnp program: every area and the commands (host_sim/cli).
+HOST_SRCS     := $(SIM_SRCS) host_sim/cli/cmd_run.c host_sim/cli/cmd_bench.c \
+                 $(IO_SRCS) host_sim/cli/cmd_export.c host_sim/cli/cmd_validate.c \
+                 $(GA_SRCS) host_sim/cli/cmd_train.c \
+                 host_sim/cli/gnp_main.c host_sim/cli/cli_args.c \
+                 $(PORT_SHARED) host_sim/io/io_trace.c host_sim/cli/cmd_record.c host_sim/cli/cmd_replay.c \
+                 host_sim/cli/cmd_eval.c
+HOST_CXX_SRCS := $(SIM_CXX_SRCS)
+HOST_LIBS     := -lm -pthread -lbox2d -lcjson -linih
+# Host files that include the trace format's headers from firmware/port.
+PORT_USERS    := host_sim/io/io_trace host_sim/cli/cmd_record host_sim/cli/cmd_replay
+
+# ---- products -----------------------------------------------------------------------
+
+GNP           := $(B)/gnp
+HOST_OBJS     := $(HOST_SRCS:%.c=$(B)/host/%.o) $(HOST_CXX_SRCS:%.cpp=$(B)/host/%.o)
+FW_HOST_OBJS  := $(FW_SRCS:%.c=$(B)/host/%.o)
+FW_TEST_OBJS  := $(FW_SRCS:%.c=$(B)/test/%.o)
+FW_SMALL_OBJS := $(FW_SRCS:%.c=$(B)/small/%.o)
+FW_ARM_OBJS   := $(FW_SRCS:%.c=$(B)/arm/%.o)
 SIM_TEST_OBJS := $(SIM_SRCS:%.c=$(B)/test/%.o) $(SIM_CXX_SRCS:%.cpp=$(B)/test/%.o)
+IO_TEST_OBJS  := $(IO_SRCS:%.c=$(B)/test/%.o)
+GA_TEST_OBJS  := $(GA_SRCS:%.c=$(B)/test/%.o)
 
-SIM_TESTS     := sim_ir sim_robot sim_arena sim_world sim_episode sim_determinism
-SIM_TEST_BINS := $(SIM_TESTS:%=$(B)/test/tests/test_%)
-TEST_BINS     += $(SIM_TEST_BINS)
-$(SIM_TEST_BINS): $(B)/test/tests/test_%: $(B)/test/tests/test_%.o \
-    $(B)/test/tests/gnp_test_util.o $(SIM_TEST_OBJS) $(B)/test/libgnp.a
-	$(call msg,LINK,$@)
-	$(Q)$(CXX) $(SAN) $^ -lbox2d $(CMOCKA_LIBS) -lm -pthread -o $@
+# make bench and make sim-plots measure and draw the hand-written wall
+# follower, a genome file committed with the project (not optional).
+WALL_FOLLOWER := genomes/wall_follower.json
+SIM_PLOTS     := $(B)/sim-plots
 
-# The determinism test again at -O0 and at -O2 (the gnp program's objects):
-# all three builds must give the same golden trace hash.
-SIM_TEST_DEFS := -DSIM_ARENA_DIR='"host_sim/arenas"' -DSIM_BAD_ARENA_DIR='"tests/data/arenas"'
-SIM_DET_FLAGS := -std=c11 -D_POSIX_C_SOURCE=200809L $(HOST_WARN) -Wno-missing-prototypes -pthread \
-                 $(HOST_FP) -g $(FW_INC) -Ihost_sim -Itests $(SIM_TEST_DEFS)
-$(B)/sim-O0/%.o: %.c
-	@mkdir -p $(@D)
-	$(call msg,CC-O0,$<)
-	$(Q)$(CC) $(SIM_DET_FLAGS) -O0 $(DEPFLAGS) -c $< -o $@
-$(B)/sim-O0/%.o: %.cpp
-	@mkdir -p $(@D)
-	$(call msg,CXX-O0,$<)
-	$(Q)$(CXX) $(CXXFLAGS_HOST) -O0 -g $(DEPFLAGS) -c $< -o $@
-$(B)/sim-O2/%.o: %.c
-	@mkdir -p $(@D)
-	$(call msg,CC-O2,$<)
-	$(Q)$(CC) $(SIM_DET_FLAGS) -O2 $(DEPFLAGS) -c $< -o $@
-SIM_DET_TEST := tests/test_sim_determinism.o tests/gnp_test_util.o
-$(B)/sim-O0/tests/test_sim_determinism: $(SIM_DET_TEST:%=$(B)/sim-O0/%) \
-    $(SIM_SRCS:%.c=$(B)/sim-O0/%.o) $(SIM_CXX_SRCS:%.cpp=$(B)/sim-O0/%.o) $(FW_SRCS:%.c=$(B)/sim-O0/%.o)
-	$(call msg,LINK,$@)
-	$(Q)$(CXX) $^ -lbox2d $(CMOCKA_LIBS) -lm -pthread -o $@
-$(B)/sim-O2/tests/test_sim_determinism: $(SIM_DET_TEST:%=$(B)/sim-O2/%) \
-    $(SIM_SRCS:%.c=$(B)/host/%.o) $(SIM_CXX_SRCS:%.cpp=$(B)/host/%.o) $(B)/host/libgnp.a
-	$(call msg,LINK,$@)
-	$(Q)$(CXX) $^ -lbox2d $(CMOCKA_LIBS) -lm -pthread -o $@
-TEST_BINS += $(B)/sim-O0/tests/test_sim_determinism $(B)/sim-O2/tests/test_sim_determinism
-
-# Arena files the tests load, and the bad ones the parser must reject.
-$(B)/test/tests/test_sim_%.o: TEST_CFLAGS += $(SIM_TEST_DEFS)
-# unit-test's own prerequisite list is expanded before this section.
-unit-test: $(SIM_TEST_BINS) $(B)/sim-O0/tests/test_sim_determinism $(B)/sim-O2/tests/test_sim_determinism \
-    $(GNP)
-# gnp run / gnp bench from the command line, and the two analysis scripts.
-TEST_SCRIPTS += tests/test_sim_cli.sh
-
-# `make bench`: robot steps per second of the training workload (random
-# paper-shaped genomes, 8 noisy sensors, 1000-step episodes), one thread and
-# all cores; then instructions per robot step under callgrind, counting only
-# bench_measured_episodes() and what it calls (no start-up, no loading).
-# The hand-written wall follower is measured too when its genome exists.
-BENCH_EPISODES    ?= 200
-BENCH_CG_EPISODES ?= 50
-WALL_FOLLOWER     := genomes/wall_follower.json
-.PHONY: bench
-bench: $(GNP)
-	@$(GNP) bench --episodes $(BENCH_EPISODES)
-	@command -v valgrind >/dev/null || { echo "bench: valgrind is not installed (make deps)" >&2; exit 1; }
-	@mkdir -p $(B)/bench
-	@set -e; for g in random $(wildcard $(WALL_FOLLOWER)); do \
-	  if [ $$g = random ]; then opt=; what="random genomes"; else opt="--genome $$g"; what=$$g; fi; \
-	  valgrind --tool=callgrind --callgrind-out-file=$(B)/bench/callgrind.out \
-	    --toggle-collect=bench_measured_episodes $(GNP) bench --episodes $(BENCH_CG_EPISODES) \
-	    --single-only $$opt > $(B)/bench/callgrind.txt 2> $(B)/bench/callgrind.log; \
-	  steps=$$(sed -n 's/^single thread: \([0-9]*\) robot steps.*/\1/p' $(B)/bench/callgrind.txt); \
-	  ir=$$(sed -n 's/^summary: \([0-9]*\)$$/\1/p' $(B)/bench/callgrind.out); \
-	  sed -n "s|^  steps through|  ($$what) steps through|p" $(B)/bench/callgrind.txt; \
-	  echo "callgrind ($$what): $$ir instructions / $$steps robot steps = $$((ir / steps)) instructions per robot step"; \
-	done
-
-# `make sim-plots`: the figures of docs/simulator.md, remade from the
-# simulator: the hand-written wall follower (a genome file, not C) in both
-# arenas, and the IR sensor's value against distance.
-SIM_PLOTS := $(B)/sim-plots
-.PHONY: sim-plots
-sim-plots: $(GNP)
-	@mkdir -p $(SIM_PLOTS)
-	$(Q)for s in south_east east_north north_west box_north; do \
-	  $(GNP) run -g $(WALL_FOLLOWER) -a host_sim/arenas/training.arena --start $$s -n 1000 \
-	    -o $(SIM_PLOTS)/wf-training-$$s.csv || exit 1; done
-	$(Q)$(PYTHON) analysis/plot_trajectory.py $(SIM_PLOTS)/wf-training-*.csv \
-	    -o $(SIM_PLOTS)/wall-follower-training.png
-	$(Q)for s in p01 p07 p09; do \
-	  $(GNP) run -g $(WALL_FOLLOWER) -a host_sim/arenas/implementation.arena --start $$s -n 3000 \
-	    -o $(SIM_PLOTS)/wf-implementation-$$s.csv || exit 1; done
-	$(Q)$(PYTHON) analysis/plot_trajectory.py $(SIM_PLOTS)/wf-implementation-*.csv \
-	    -o $(SIM_PLOTS)/wall-follower-implementation.png
-	$(Q)$(GNP) bench --ir-sweep $(SIM_PLOTS)/ir-sweep.csv
-	$(Q)$(PYTHON) analysis/sensor_response.py $(SIM_PLOTS)/ir-sweep.csv -o $(SIM_PLOTS)/ir-response.png
-	@echo "sim-plots: $(SIM_PLOTS)/wall-follower-training.png wall-follower-implementation.png ir-response.png"
-
-# ---- host_sim: genome files and export (host_sim/io) --------------------------
+# ---- firmware images (firmware/port) --------------------------------------------------
 #
-# Genome files are JSON read with cJSON (libcjson-dev); export writes the
-# C header the firmware compiles in (docs/genome-format.md).
-# `make genomes/NAME.h` exports genomes/NAME.json with the gnp program.
-
-IO_SRCS   := host_sim/io/io_file.c host_sim/io/io_genome.c host_sim/io/io_export.c
-HOST_SRCS += $(IO_SRCS) host_sim/cli/cmd_export.c host_sim/cli/cmd_validate.c
-HOST_LIBS += -lcjson
-IO_TEST_OBJS := $(IO_SRCS:%.c=$(B)/test/%.o)
-
-IO_TESTS  := io_genome io_export
-TEST_BINS += $(IO_TESTS:%=$(B)/test/tests/test_%)
-# unit-test's own prerequisite list is expanded before this section, so
-# this section names what it needs built.
-unit-test: $(IO_TESTS:%=$(B)/test/tests/test_%)
-$(IO_TESTS:%=$(B)/test/tests/test_%): $(B)/test/tests/test_%: $(B)/test/tests/test_%.o \
-    $(B)/test/tests/gnp_test_util.o $(IO_TEST_OBJS) $(B)/test/libgnp.a
-	$(call msg,LINK,$@)
-	$(Q)$(CC) $(SAN) $^ $(CMOCKA_LIBS) -lcjson -lm -o $@
-
-# The exported-header check (tests/test_io_export_header.sh) compiles a
-# header with the core's own flags, so the flags are written where it finds
-# them; io_export_run_json is the same run done from the JSON file.
-TEST_SCRIPTS += tests/test_io_export_header.sh
-# ($(B)/gnp, not $(GNP): that name is defined further down.)
-IO_TEST_PREREQS := $(B)/gnp $(B)/host/libgnp.a $(B)/io-test/flags.sh $(B)/io-test/io_export_run_json
-TEST_PREREQS += $(IO_TEST_PREREQS)
-unit-test: $(IO_TEST_PREREQS)
-$(B)/io-test/flags.sh: Makefile
-	@mkdir -p $(@D)
-	$(Q)printf "CC='%s'\nSTRICT='%s'\nFW_INC='%s'\nARM_CC='%s'\nARM_CFLAGS='%s'\n" \
-	    '$(CC)' '$(STRICT)' '$(FW_INC)' '$(ARM_CC)' '$(ARM_CFLAGS)' > $@
-$(B)/io-test/io_export_run_json: tests/io_export_run.c $(IO_SRCS:%.c=$(B)/host/%.o) $(B)/host/libgnp.a
-	@mkdir -p $(@D)
-	$(call msg,LINK,$@)
-	$(Q)$(CC) $(HOST_SIM_CFLAGS) -O2 $(HOST_FP) -DIO_RUN_FROM_JSON $^ -lcjson -lm -o $@
-
-# The header follows its genome file; gnp itself is only needed, not a
-# reason to re-export (a format change is caught by the header's #error
-# checks), so a fresh checkout leaves the committed headers as they are.
-genomes/%.h: genomes/%.json | $(B)/gnp
-	$(Q)$(B)/gnp export $< -o $@
-
-# libFuzzer on the genome reader, seeded with the test files (not part of
-# make test): make B=... fuzz-io-genome FUZZ_SECONDS=60
-FUZZ_SECONDS ?= 60
-$(B)/fuzz/fuzz_io_genome: tests/fuzz_io_genome.c $(IO_SRCS) $(FW_SRCS)
-	@mkdir -p $(@D)
-	$(Q)clang -std=c11 -D_POSIX_C_SOURCE=200809L -O1 -g -fsanitize=fuzzer,address,undefined \
-	    $(FW_INC) -Ihost_sim $^ -lcjson -lm -o $@
-fuzz-io-genome: $(B)/fuzz/fuzz_io_genome
-	@mkdir -p $(B)/fuzz/corpus
-	@cp tests/data/genomes/*.json $(B)/fuzz/corpus/
-	$(B)/fuzz/fuzz_io_genome -max_total_time=$(FUZZ_SECONDS) -max_len=65536 $(B)/fuzz/corpus
-.PHONY: fuzz-io-genome
-
-# ---- host_sim: trainer (host_sim/ga) ----------------------------------------------
-#
-# The genetic algorithm (docs/training.md): settings are INI files in
-# configs/ read with Debian's libinih; `gnp train` writes a run directory
-# (config.ini, log.csv, checkpoint.bin, best.json, best.h).
-#
-# make train   a short real training on configs/$(PRESET).ini; the run goes to
-#              $(RUN) (default runs/<preset>-<date>), the best genome to
-#              genomes/trained.json and genomes/trained.h.  PRESET, GENERATIONS,
-#              POPULATION, SEED, THREADS and RUN override the preset.
-
-GA_SRCS := host_sim/ga/ga_rand.c host_sim/ga/ga_config.c host_sim/ga/ga_ops.c \
-           host_sim/ga/ga_population.c host_sim/ga/ga_log.c host_sim/ga/ga_checkpoint.c \
-           host_sim/ga/ga_eval.c host_sim/ga/ga_train.c
-HOST_SRCS += $(GA_SRCS) host_sim/cli/cmd_train.c
-HOST_LIBS += -linih
-GA_TEST_OBJS := $(GA_SRCS:%.c=$(B)/test/%.o)
-
-GA_TESTS     := ga_ops ga_config ga_population ga_train
-GA_TEST_BINS := $(GA_TESTS:%=$(B)/test/tests/test_%)
-TEST_BINS    += $(GA_TEST_BINS)
-$(GA_TEST_BINS): $(B)/test/tests/test_%: $(B)/test/tests/test_%.o \
-    $(B)/test/tests/gnp_test_util.o $(GA_TEST_OBJS) $(IO_TEST_OBJS) $(SIM_TEST_OBJS) $(B)/test/libgnp.a
-	$(call msg,LINK,$@)
-	$(Q)$(CXX) $(SAN) $^ -lbox2d -lcjson -linih $(CMOCKA_LIBS) -lm -pthread -o $@
-# The GA's tests include the trainer's C11 headers.
-$(GA_TEST_BINS:%=%.o): TEST_CFLAGS := $(HOST_SIM_CFLAGS) -O1 -g $(HOST_FP) $(SAN) -Itests \
-    -Wno-missing-prototypes
-
-# Shell checks of `gnp train`: resume after kill -9, thread counts, bad input.
-TEST_SCRIPTS += tests/test_train_resume.sh tests/test_train_threads.sh tests/test_train_cli.sh
-TEST_PREREQS += $(GNP)
-
-PRESET      ?= default
-GENERATIONS ?=
-POPULATION  ?=
-SEED        ?=
-THREADS     ?=
-RUN         ?=
-TRAIN_FLAGS  = --preset $(PRESET) $(if $(GENERATIONS),--generations $(GENERATIONS)) \
-               $(if $(POPULATION),--population $(POPULATION)) $(if $(SEED),--seed $(SEED)) \
-               $(if $(THREADS),--threads $(THREADS))
-
-.PHONY: train
-train: deps
-	@$(MAKE) --no-print-directory $(GNP)
-	@run='$(RUN)'; [ -n "$$run" ] || run=runs/$(PRESET)-$$(date +%Y%m%d-%H%M%S); \
-	mkdir -p genomes && \
-	$(GNP) train $(TRAIN_FLAGS) --run "$$run" --export-json genomes/trained.json && \
-	$(GNP) export genomes/trained.json -o genomes/trained.h && \
-	echo "train: run in $$run; best genome in genomes/trained.json and genomes/trained.h"
-
-
-# ---- the gnp program (host_sim/cli) -----------------------------------------------
-
-HOST_SRCS += host_sim/cli/gnp_main.c host_sim/cli/cli_args.c
-GNP := $(B)/gnp
-
-HOST_OBJS = $(HOST_SRCS:%.c=$(B)/host/%.o) $(HOST_CXX_SRCS:%.cpp=$(B)/host/%.o)
-$(GNP): $$(HOST_OBJS) $(B)/host/libgnp.a
-	$(call msg,LINK,$@)
-	$(Q)$(CXX) $^ $(HOST_LIBS) -o $@
-
-gnp: $(GNP)
-.PHONY: gnp
-
-# ---- firmware images and emulation (firmware/port) --------------------------------
-#
-# The core and genome run on three images (docs/firmware.md):
+# The core and genome run on four images (docs/firmware.md):
 #   robot     NXP KL02 (Cortex-M0+, 32 KB flash, 4 KB RAM): control loop + port_kl02.c
 #   microbit  QEMU -M microbit (Cortex-M0): trace replay over semihosting
 #   mps2      QEMU -M mps2-an385 (Cortex-M3): the same replay
@@ -447,22 +211,7 @@ gnp: $(GNP)
 # object, which compiles a genome in, to $(B)/fw/<target>/<tag>/, where tag
 # is g-<GENOME> for genomes/<GENOME>.h and t-<name> for the tests' genomes.
 
-GENOME   ?= trained
-GENOME_H ?= genomes/$(GENOME).h
-PORT     := firmware/port
-QEMU     ?= qemu-system-arm
-RV_CC    ?= riscv64-unknown-elf-gcc
-RV_SIZE  ?= riscv64-unknown-elf-size
-EMU_DIR  := $(B)/emu
-
-# Host side: the gnp record / replay commands, over the same replay code.
-PORT_SHARED := $(PORT)/gnp_control.c $(PORT)/gnp_trace.c $(PORT)/gnp_replay.c
-HOST_SRCS += $(PORT_SHARED) host_sim/io/io_trace.c host_sim/cli/cmd_record.c host_sim/cli/cmd_replay.c
-PORT_USERS := host_sim/io/io_trace host_sim/cli/cmd_record host_sim/cli/cmd_replay
-$(PORT_USERS:%=$(B)/host/%.o): HOST_CFLAGS += -I$(PORT)
-$(PORT_USERS:%=$(B)/test/%.o) $(B)/test/tests/test_trace.o $(B)/test/tests/test_trace_genome.o: \
-    TEST_CFLAGS += -I$(PORT)
-
+EMU_DIR          := $(B)/emu
 FW_TARGETS       := robot microbit mps2 robotemu
 FW_CPU_robot     := cortex-m0plus
 FW_CPU_microbit  := cortex-m0
@@ -496,12 +245,342 @@ FW_FLASH_BUDGET := 32768
 FW_RAM_BUDGET   := 4096
 FW_FLASH_GOAL   := 8192
 FW_RAM_GOAL     := 2048
+RV_FLAGS := $(STRICT) -march=rv32imc -mabi=ilp32 -Os -ffreestanding -nostdlib -ffunction-sections \
+            -fdata-sections $(FW_INC)
+
+# make firmware's reports for GENOME.
+FW_REPORTS := $(B)/fw/robot/g-$(GENOME)/robot.report $(B)/fw/microbit/g-$(GENOME)/replay.report \
+              $(B)/fw/mps2/g-$(GENOME)/replay.report
+# The tests' genomes: a random 61-node genome and the worst case of the
+# core's work bound (only judgment nodes), written by a test tool and
+# exported with gnp export like any other genome.
+EMU_GENOMES := emu-rand1 emu-rand2 emu-worst
+# What emu-test needs built; tests/test_emu.sh does the comparisons.
+EMU_TEST_PREREQS := $(GNP) $(PORT)/fw_report.py \
+    $(foreach g,emu-rand1 emu-rand2,$(foreach t,microbit mps2,$(B)/fw/$(t)/t-$(g)/replay.elf)) \
+    $(B)/fw/robot/t-emu-rand1/robot.elf $(B)/fw/robotemu/t-emu-rand1/robot.elf \
+    $(EMU_DIR)/genomes/emu-rand1.json $(EMU_DIR)/genomes/emu-rand2.json
+# make firmware-bench: the tests' genomes always; GENOME's images as well
+# when genomes/$(GENOME).json exists, decided when the target runs (a user's
+# genome is optional data: the recipe says when it is not measured).
+BENCH_IMAGES        := $(foreach g,emu-rand1 emu-worst,$(foreach t,microbit mps2,$(B)/fw/$(t)/t-$(g)/bench.elf))
+GENOME_BENCH_IMAGES := $(foreach t,microbit mps2,$(B)/fw/$(t)/g-$(GENOME)/bench.elf)
+RV_OBJS             := $(FW_SRCS:%.c=$(B)/rv32/%.o) $(B)/rv32/$(PORT)/gnp_mem.o
+
+# ---- tests --------------------------------------------------------------------------
+#
+# TEST_BINS: cmocka binaries; TEST_SCRIPTS: shell checks, run after them
+# (they see B in their environment); TEST_PREREQS: what else the scripts
+# need built.  tests/run.sh counts them all into the final "N passed, N
+# failed".  The lists are fixed: every test runs on every machine, and one
+# whose tool is missing fails saying so.
+
+CORE_TESTS    := fixed rng fuzzy reward sarsa genome agent
+SIM_TESTS     := sim_ir sim_robot sim_arena sim_world sim_episode sim_determinism
+IO_TESTS      := io_genome io_export
+GA_TESTS      := ga_ops ga_config ga_population ga_train
+SIM_TEST_BINS := $(SIM_TESTS:%=$(B)/test/tests/test_%)
+IO_TEST_BINS  := $(IO_TESTS:%=$(B)/test/tests/test_%)
+GA_TEST_BINS  := $(GA_TESTS:%=$(B)/test/tests/test_%)
+SIM_DET_TEST  := tests/test_sim_determinism.o tests/gnp_test_util.o
+
+# The core's tests, again against the small-limits core; the simulator's,
+# with the determinism test also at -O0 and at -O2 (the gnp program's
+# objects: all three must give the same golden trace hash); genome files;
+# the trainer; traces.
+TEST_BINS := $(CORE_TESTS:%=$(B)/test/tests/test_%) $(CORE_TESTS:%=$(B)/small/tests/test_%) \
+             $(SIM_TEST_BINS) $(B)/sim-O0/tests/test_sim_determinism \
+             $(B)/sim-O2/tests/test_sim_determinism \
+             $(IO_TEST_BINS) $(GA_TEST_BINS) $(B)/test/tests/test_trace
+# The no-malloc check bites; gnp run / bench and the plot scripts; the
+# exported header compiled strictly and run; gnp train (resume after kill
+# -9, thread counts, bad input); host vs QEMU byte for byte; the analysis
+# on a fixed results directory; gnp eval.
+TEST_SCRIPTS := tests/test_check_nomalloc.sh tests/test_sim_cli.sh tests/test_io_export_header.sh \
+                tests/test_train_resume.sh tests/test_train_threads.sh tests/test_train_cli.sh \
+                tests/test_emu.sh tests/test_analysis.sh tests/test_eval_cli.sh
+# The exported-header check compiles a header with the core's own flags,
+# which are written where it finds them; io_export_run_json is the same
+# run done from the JSON file.
+IO_TEST_PREREQS := $(GNP) $(B)/host/libgnp.a $(B)/io-test/flags.sh $(B)/io-test/io_export_run_json
+TEST_PREREQS    := $(B)/arm/libgnp.a $(GNP) $(IO_TEST_PREREQS) $(EMU_TEST_PREREQS)
+
+# make train's and make reproduce's command lines.
+TRAIN_FLAGS = --preset $(PRESET) $(if $(GENERATIONS),--generations $(GENERATIONS)) \
+              $(if $(POPULATION),--population $(POPULATION)) $(if $(SEED),--seed $(SEED)) \
+              $(if $(THREADS),--threads $(THREADS))
+# The paper does not state its generations; 200 (docs/experiments.md).
+REPRO_VARS = RESULTS=results/$(RESULTS) GNP=$(GNP) PYTHON=$(PYTHON) GENERATIONS=$(or $(GENERATIONS),200) \
+             $(foreach v,CASES RUNS POPULATION REPS IMPL_STEPS TRAIN_TRACE_STEPS SEED THREADS,\
+               $(if $($(v)),$(v)="$($(v))"))
+
+# ==== rules ==========================================================================
+
+.DEFAULT_GOAL := all
+# Keep intermediate objects (test .o files) so a second make test rebuilds nothing.
+.SECONDARY:
+.PHONY: all help deps test unit-test gnp firmware-lib check-nomalloc sizes clean train \
+        bench sim-plots fuzz-io-genome firmware emu-test firmware-bench reproduce \
+        reproduce-quick analysis
+
+all: firmware-lib gnp
+
+help:
+	@echo "make deps            install the Debian packages the project needs"
+	@echo "make test            build and run every test (ends with 'N passed, N failed')"
+	@echo "make train           train a controller (PRESET GENERATIONS POPULATION SEED THREADS RUN)"
+	@echo "make gnp             the gnp program (build/gnp; gnp --help lists its commands)"
+	@echo "make firmware        robot and emulator images for GENOME (default trained), sizes, stack"
+	@echo "make emu-test        replay traces on the host and under QEMU, compare byte for byte"
+	@echo "make firmware-bench  instructions per control step on the emulated Cortex-M0 / M3"
+	@echo "make bench           simulator robot-steps/s and callgrind instructions per step"
+	@echo "make reproduce       the paper's experiment into results/RESULTS (RUNS GENERATIONS ...)"
+	@echo "make reproduce-quick every stage of it at a small scale (a few minutes)"
+	@echo "make analysis        remake tables, figures and REPORT.md of results/RESULTS"
+	@echo "make sim-plots       the simulator's documentation figures"
+	@echo "make firmware-lib    the core for the host and for Cortex-M0+, with sizes"
+	@echo "make check-nomalloc  fail if the core uses heap, stdio, floats or mutable globals"
+	@echo "make sizes           agent RAM (sizeof) and the Cortex-M0+ library size"
+	@echo "make fuzz-io-genome  libFuzzer on the genome file reader (FUZZ_SECONDS)"
+	@echo "make clean           remove build/"
+	@echo "V=1 shows full command lines; B=DIR builds elsewhere than build/"
+
+# ---- deps ---------------------------------------------------------------------------
+#
+# Every rule that runs a compiler has `| deps`, so that under -j nothing is
+# compiled before the packages are there (an order-only prerequisite never
+# makes a file out of date); the targets whose recipes run a tool list deps
+# first.
+
+deps:
+	@$(call need_pkgs,deps,$(DEPS_PKGS))
+
+# ---- the firmware core ----------------------------------------------------------------
+
+$(B)/host/%.o: %.c | deps
+	@mkdir -p $(@D)
+	$(call msg,CC-host,$<)
+	$(Q)$(CC) $(HOST_CFLAGS) $(DEPFLAGS) -c $< -o $@
+
+$(B)/test/%.o: %.c | deps
+	@mkdir -p $(@D)
+	$(call msg,CC-test,$<)
+	$(Q)$(CC) $(TEST_CFLAGS) $(DEPFLAGS) -c $< -o $@
+
+$(B)/small/%.o: %.c | deps
+	@mkdir -p $(@D)
+	$(call msg,CC-small,$<)
+	$(Q)$(CC) $(TEST_CFLAGS) $(SMALL_DEFS) $(DEPFLAGS) -c $< -o $@
+
+$(B)/arm/%.o: %.c | deps
+	@mkdir -p $(@D)
+	$(call msg,CC-arm,$<)
+	$(Q)$(ARM_CC) $(ARM_CFLAGS) $(DEPFLAGS) -c $< -o $@
+
+$(B)/host/libgnp.a: $(FW_HOST_OBJS)
+	$(Q)$(AR) rcs $@ $^
+$(B)/test/libgnp.a: $(FW_TEST_OBJS)
+	$(Q)$(AR) rcs $@ $^
+$(B)/small/libgnp.a: $(FW_SMALL_OBJS)
+	$(Q)$(AR) rcs $@ $^
+$(B)/arm/libgnp.a: $(FW_ARM_OBJS)
+	$(Q)$(ARM_AR) rcs $@ $^
+
+firmware-lib: $(B)/host/libgnp.a $(B)/arm/libgnp.a
+	@echo "Cortex-M0+ core library (-Os), bytes:"
+	@$(ARM_SIZE) -t $(B)/arm/libgnp.a | awk 'NR==1 || /TOTALS/'
+
+# Heap, stdio, soft-float routines and writable file-scope data are all
+# forbidden in the core (tests/check_nomalloc.sh says how they are found).
+check-nomalloc: $(B)/host/libgnp.a $(B)/arm/libgnp.a
+	$(Q)tests/check_nomalloc.sh $(ARM_NM) $(B)/arm/libgnp.a
+	$(Q)tests/check_nomalloc.sh $(NM) $(B)/host/libgnp.a
+	@echo "check-nomalloc: ok (no heap, stdio, floating point or mutable globals in the core)"
+
+# ---- tests ----------------------------------------------------------------------------
+
+$(B)/test/tests/test_%: $(B)/test/tests/test_%.o $(B)/test/tests/gnp_test_util.o $(B)/test/libgnp.a
+	$(call msg,LINK,$@)
+	$(Q)$(CC) $(SAN) $^ $(CMOCKA_LIBS) -lm -o $@
+$(B)/small/tests/test_%: $(B)/small/tests/test_%.o $(B)/small/tests/gnp_test_util.o $(B)/small/libgnp.a
+	$(call msg,LINK,$@)
+	$(Q)$(CC) $(SAN) $^ $(CMOCKA_LIBS) -lm -o $@
+
+# Test files are not held to the core's strict prototype rules (cmocka's
+# test functions are static; its headers need stdarg/setjmp first).
+$(B)/test/tests/%.o: TEST_CFLAGS += -Itests -Ihost_sim -Wno-missing-prototypes
+$(B)/small/tests/%.o: TEST_CFLAGS += -Itests -Wno-missing-prototypes
+
+# unit-test builds what make test runs, without running it.
+unit-test: $(TEST_BINS) $(TEST_PREREQS)
+
+test: deps unit-test check-nomalloc sizes
+	@B=$(B) PYTHON=$(PYTHON) QEMU=$(QEMU) tests/run.sh $(TEST_BINS) $(TEST_SCRIPTS)
+
+# ---- host_sim: shared rules -----------------------------------------------------------
+#
+# Host code is built twice like the core: $(B)/host (optimised, for the
+# programs) and $(B)/test (sanitizers, for the tests).
+
+$(B)/host/host_sim/%.o: HOST_CFLAGS := $(HOST_SIM_CFLAGS) -O2 -g $(HOST_FP)
+$(B)/test/host_sim/%.o: TEST_CFLAGS := $(HOST_SIM_CFLAGS) -O1 -g $(HOST_FP) $(SAN)
+
+$(B)/host/%.o: %.cpp | deps
+	@mkdir -p $(@D)
+	$(call msg,CXX,$<)
+	$(Q)$(CXX) $(CXXFLAGS_HOST) -O2 -g $(DEPFLAGS) -c $< -o $@
+$(B)/test/%.o: %.cpp | deps
+	@mkdir -p $(@D)
+	$(call msg,CXX-test,$<)
+	$(Q)$(CXX) $(CXXFLAGS_HOST) -O1 -g $(SAN) $(DEPFLAGS) -c $< -o $@
+
+# ---- host_sim: simulator (host_sim/sim) -----------------------------------------------
+
+$(SIM_TEST_BINS): $(B)/test/tests/test_%: $(B)/test/tests/test_%.o \
+    $(B)/test/tests/gnp_test_util.o $(SIM_TEST_OBJS) $(B)/test/libgnp.a
+	$(call msg,LINK,$@)
+	$(Q)$(CXX) $(SAN) $^ -lbox2d $(CMOCKA_LIBS) -lm -pthread -o $@
+$(B)/test/tests/test_sim_%.o: TEST_CFLAGS += $(SIM_TEST_DEFS)
+
+$(B)/sim-O0/%.o: %.c | deps
+	@mkdir -p $(@D)
+	$(call msg,CC-O0,$<)
+	$(Q)$(CC) $(SIM_DET_FLAGS) -O0 $(DEPFLAGS) -c $< -o $@
+$(B)/sim-O0/%.o: %.cpp | deps
+	@mkdir -p $(@D)
+	$(call msg,CXX-O0,$<)
+	$(Q)$(CXX) $(CXXFLAGS_HOST) -O0 -g $(DEPFLAGS) -c $< -o $@
+$(B)/sim-O2/%.o: %.c | deps
+	@mkdir -p $(@D)
+	$(call msg,CC-O2,$<)
+	$(Q)$(CC) $(SIM_DET_FLAGS) -O2 $(DEPFLAGS) -c $< -o $@
+$(B)/sim-O0/tests/test_sim_determinism: $(SIM_DET_TEST:%=$(B)/sim-O0/%) \
+    $(SIM_SRCS:%.c=$(B)/sim-O0/%.o) $(SIM_CXX_SRCS:%.cpp=$(B)/sim-O0/%.o) $(FW_SRCS:%.c=$(B)/sim-O0/%.o)
+	$(call msg,LINK,$@)
+	$(Q)$(CXX) $^ -lbox2d $(CMOCKA_LIBS) -lm -pthread -o $@
+$(B)/sim-O2/tests/test_sim_determinism: $(SIM_DET_TEST:%=$(B)/sim-O2/%) \
+    $(SIM_SRCS:%.c=$(B)/host/%.o) $(SIM_CXX_SRCS:%.cpp=$(B)/host/%.o) $(B)/host/libgnp.a
+	$(call msg,LINK,$@)
+	$(Q)$(CXX) $^ -lbox2d $(CMOCKA_LIBS) -lm -pthread -o $@
+
+# `make bench`: robot steps per second of the training workload (random
+# paper-shaped genomes, 8 noisy sensors, 1000-step episodes), one thread and
+# all cores; then instructions per robot step under callgrind, counting only
+# bench_measured_episodes() and what it calls (no start-up, no loading), for
+# random genomes and for the hand-written wall follower.
+bench: deps $(GNP)
+	@$(call need_pkgs,bench,$(BENCH_PKGS))
+	@$(GNP) bench --episodes $(BENCH_EPISODES)
+	@mkdir -p $(B)/bench
+	@set -e; for g in random $(WALL_FOLLOWER); do \
+	  if [ $$g = random ]; then opt=; what="random genomes"; else opt="--genome $$g"; what=$$g; fi; \
+	  valgrind --tool=callgrind --callgrind-out-file=$(B)/bench/callgrind.out \
+	    --toggle-collect=bench_measured_episodes $(GNP) bench --episodes $(BENCH_CG_EPISODES) \
+	    --single-only $$opt > $(B)/bench/callgrind.txt 2> $(B)/bench/callgrind.log; \
+	  steps=$$(sed -n 's/^single thread: \([0-9]*\) robot steps.*/\1/p' $(B)/bench/callgrind.txt); \
+	  ir=$$(sed -n 's/^summary: \([0-9]*\)$$/\1/p' $(B)/bench/callgrind.out); \
+	  sed -n "s|^  steps through|  ($$what) steps through|p" $(B)/bench/callgrind.txt; \
+	  echo "callgrind ($$what): $$ir instructions / $$steps robot steps = $$((ir / steps)) instructions per robot step"; \
+	done
+
+# `make sim-plots`: the figures of docs/simulator.md, remade from the
+# simulator: the hand-written wall follower (a genome file, not C) in both
+# arenas, and the IR sensor's value against distance.
+sim-plots: deps $(GNP)
+	@mkdir -p $(SIM_PLOTS)
+	$(Q)for s in south_east east_north north_west box_north; do \
+	  $(GNP) run -g $(WALL_FOLLOWER) -a host_sim/arenas/training.arena --start $$s -n 1000 \
+	    -o $(SIM_PLOTS)/wf-training-$$s.csv || exit 1; done
+	$(Q)$(PYTHON) analysis/plot_trajectory.py $(SIM_PLOTS)/wf-training-*.csv \
+	    -o $(SIM_PLOTS)/wall-follower-training.png
+	$(Q)for s in p01 p07 p09; do \
+	  $(GNP) run -g $(WALL_FOLLOWER) -a host_sim/arenas/implementation.arena --start $$s -n 3000 \
+	    -o $(SIM_PLOTS)/wf-implementation-$$s.csv || exit 1; done
+	$(Q)$(PYTHON) analysis/plot_trajectory.py $(SIM_PLOTS)/wf-implementation-*.csv \
+	    -o $(SIM_PLOTS)/wall-follower-implementation.png
+	$(Q)$(GNP) bench --ir-sweep $(SIM_PLOTS)/ir-sweep.csv
+	$(Q)$(PYTHON) analysis/sensor_response.py $(SIM_PLOTS)/ir-sweep.csv -o $(SIM_PLOTS)/ir-response.png
+	@echo "sim-plots: $(SIM_PLOTS)/wall-follower-training.png wall-follower-implementation.png ir-response.png"
+
+# ---- host_sim: genome files and export (host_sim/io) ----------------------------------
+#
+# `make genomes/NAME.h` exports genomes/NAME.json with the gnp program.
+
+$(IO_TEST_BINS): $(B)/test/tests/test_%: $(B)/test/tests/test_%.o \
+    $(B)/test/tests/gnp_test_util.o $(IO_TEST_OBJS) $(B)/test/libgnp.a
+	$(call msg,LINK,$@)
+	$(Q)$(CC) $(SAN) $^ $(CMOCKA_LIBS) -lcjson -lm -o $@
+
+$(B)/io-test/flags.sh: Makefile
+	@mkdir -p $(@D)
+	$(Q)printf "CC='%s'\nSTRICT='%s'\nFW_INC='%s'\nARM_CC='%s'\nARM_CFLAGS='%s'\n" \
+	    '$(CC)' '$(STRICT)' '$(FW_INC)' '$(ARM_CC)' '$(ARM_CFLAGS)' > $@
+$(B)/io-test/io_export_run_json: tests/io_export_run.c $(IO_SRCS:%.c=$(B)/host/%.o) $(B)/host/libgnp.a
+	@mkdir -p $(@D)
+	$(call msg,LINK,$@)
+	$(Q)$(CC) $(HOST_SIM_CFLAGS) -O2 $(HOST_FP) -DIO_RUN_FROM_JSON $^ -lcjson -lm -o $@
+
+# The header follows its genome file; gnp itself is only needed, not a
+# reason to re-export (a format change is caught by the header's #error
+# checks), so a fresh checkout leaves the committed headers as they are.
+genomes/%.h: genomes/%.json | $(GNP)
+	$(Q)$(GNP) export $< -o $@
+
+# libFuzzer on the genome reader, seeded with the test files (not part of
+# make test): make fuzz-io-genome FUZZ_SECONDS=60.  It needs clang, which
+# only this target uses, so it installs it.
+$(B)/fuzz/fuzz_io_genome: tests/fuzz_io_genome.c $(IO_SRCS) $(FW_SRCS) | deps
+	@$(call need_pkgs,fuzz-io-genome,$(FUZZ_PKGS))
+	@mkdir -p $(@D)
+	$(Q)$(CLANG) -std=c11 -D_POSIX_C_SOURCE=200809L -O1 -g -fsanitize=fuzzer,address,undefined \
+	    $(FW_INC) -Ihost_sim $^ -lcjson -lm -o $@
+fuzz-io-genome: $(B)/fuzz/fuzz_io_genome
+	@mkdir -p $(B)/fuzz/corpus
+	@cp tests/data/genomes/*.json $(B)/fuzz/corpus/
+	$(B)/fuzz/fuzz_io_genome -max_total_time=$(FUZZ_SECONDS) -max_len=65536 $(B)/fuzz/corpus
+
+# ---- host_sim: trainer (host_sim/ga) ----------------------------------------------------
+#
+# `gnp train` writes a run directory (config.ini, log.csv, checkpoint.bin,
+# best.json, best.h).  make train: a real training on configs/$(PRESET).ini;
+# the run goes to $(RUN), the best genome to genomes/trained.json and
+# genomes/trained.h.
+
+$(GA_TEST_BINS): $(B)/test/tests/test_%: $(B)/test/tests/test_%.o \
+    $(B)/test/tests/gnp_test_util.o $(GA_TEST_OBJS) $(IO_TEST_OBJS) $(SIM_TEST_OBJS) $(B)/test/libgnp.a
+	$(call msg,LINK,$@)
+	$(Q)$(CXX) $(SAN) $^ -lbox2d -lcjson -linih $(CMOCKA_LIBS) -lm -pthread -o $@
+# The GA's tests include the trainer's C11 headers.
+$(GA_TEST_BINS:%=%.o): TEST_CFLAGS := $(HOST_SIM_CFLAGS) -O1 -g $(HOST_FP) $(SAN) -Itests \
+    -Wno-missing-prototypes
+
+train: deps $(GNP)
+	@run='$(RUN)'; [ -n "$$run" ] || run=runs/$(PRESET)-$$(date +%Y%m%d-%H%M%S); \
+	mkdir -p genomes && \
+	$(GNP) train $(TRAIN_FLAGS) --run "$$run" --export-json genomes/trained.json && \
+	$(GNP) export genomes/trained.json -o genomes/trained.h && \
+	echo "train: run in $$run; best genome in genomes/trained.json and genomes/trained.h"
+
+# ---- the gnp program (host_sim/cli) -----------------------------------------------------
+
+$(GNP): $(HOST_OBJS) $(B)/host/libgnp.a
+	$(call msg,LINK,$@)
+	$(Q)$(CXX) $^ $(HOST_LIBS) -o $@
+
+gnp: $(GNP)
+
+# ---- firmware images and emulation (firmware/port) --------------------------------------
+
+# The trace format's users on the host include its headers from firmware/port.
+$(PORT_USERS:%=$(B)/host/%.o): HOST_CFLAGS += -I$(PORT)
+$(PORT_USERS:%=$(B)/test/%.o) $(B)/test/tests/test_trace.o $(B)/test/tests/test_trace_genome.o: \
+    TEST_CFLAGS += -I$(PORT)
 
 # gnp_mem.c's loops must not be turned back into memcpy/memset calls.
 $(B)/fw/%/firmware/port/gnp_mem.o: FW_EXTRA := -fno-tree-loop-distribute-patterns
 
 define FW_OBJ_RULE
-$(B)/fw/$(1)/%.o: %.c
+$(B)/fw/$(1)/%.o: %.c | deps
 	@mkdir -p $$(@D)
 	$$(call msg,CC-$(1),$$<)
 	$$(Q)$$(ARM_CC) -mcpu=$$(FW_CPU_$(1)) $$(FW_IMG_CFLAGS) $$(FW_EXTRA) $$(DEPFLAGS) -c $$< -o $$@
@@ -511,7 +590,7 @@ $(foreach t,$(FW_TARGETS),$(eval $(call FW_OBJ_RULE,$(t))))
 # $(1) target, $(2) tag, $(3) genome header, $(4) image: robot | replay | bench.
 # Defines the image's ELF and its report (sizes, stack; budgets for the robot).
 define FW_IMAGE_RULE
-$(B)/fw/$(1)/$(2)/$(4).o: $(PORT)/$(FW_MAIN_$(4)).c $(3)
+$(B)/fw/$(1)/$(2)/$(4).o: $(PORT)/$(FW_MAIN_$(4)).c $(3) | deps
 	@mkdir -p $$(@D)
 	$$(call msg,CC-$(1),$$@)
 	$$(Q)$$(ARM_CC) -mcpu=$$(FW_CPU_$(1)) $$(FW_IMG_CFLAGS) $$(FW_DEFS_$(4)) \
@@ -531,10 +610,6 @@ $(B)/fw/$(1)/$(2)/$(4).report: $(B)/fw/$(1)/$(2)/$(4).elf $(PORT)/fw_report.py
 	$$(Q)mv $$@.tmp $$@
 endef
 
-# The tests' genomes: a random 61-node genome and the worst case of the
-# core's work bound (only judgment nodes), written by a test tool and
-# exported with gnp export like any other genome.
-EMU_GENOMES := emu-rand1 emu-rand2 emu-worst
 $(B)/emu/tools/test_trace_genome: $(B)/test/tests/test_trace_genome.o $(B)/test/tests/gnp_test_util.o \
     $(IO_SRCS:%.c=$(B)/test/%.o) $(B)/test/libgnp.a
 	@mkdir -p $(@D)
@@ -550,10 +625,12 @@ $(EMU_DIR)/genomes/%.h: $(EMU_DIR)/genomes/%.json $(GNP)
 	$(Q)$(GNP) export $< -o $@
 .PRECIOUS: $(EMU_DIR)/genomes/%.json $(EMU_DIR)/genomes/%.h
 
-# Images: make firmware's for GENOME, the emulator tests', the benchmark's.
+# Images: make firmware's and make firmware-bench's for GENOME, the emulator
+# tests', the benchmark's.
 $(eval $(call FW_IMAGE_RULE,robot,g-$(GENOME),$(GENOME_H),robot))
 $(eval $(call FW_IMAGE_RULE,microbit,g-$(GENOME),$(GENOME_H),replay))
 $(eval $(call FW_IMAGE_RULE,mps2,g-$(GENOME),$(GENOME_H),replay))
+$(foreach t,microbit mps2,$(eval $(call FW_IMAGE_RULE,$(t),g-$(GENOME),$(GENOME_H),bench)))
 $(foreach g,emu-rand1 emu-rand2,$(foreach t,microbit mps2,\
     $(eval $(call FW_IMAGE_RULE,$(t),t-$(g),$(EMU_DIR)/genomes/$(g).h,replay))))
 $(eval $(call FW_IMAGE_RULE,robot,t-emu-rand1,$(EMU_DIR)/genomes/emu-rand1.h,robot))
@@ -561,11 +638,14 @@ $(eval $(call FW_IMAGE_RULE,robotemu,t-emu-rand1,$(EMU_DIR)/genomes/emu-rand1.h,
 $(foreach g,emu-rand1 emu-worst,$(foreach t,microbit mps2,\
     $(eval $(call FW_IMAGE_RULE,$(t),t-$(g),$(EMU_DIR)/genomes/$(g).h,bench))))
 
-FW_REPORTS := $(B)/fw/robot/g-$(GENOME)/robot.report $(B)/fw/microbit/g-$(GENOME)/replay.report \
-              $(B)/fw/mps2/g-$(GENOME)/replay.report
+$(B)/test/tests/test_trace: $(B)/test/tests/test_trace.o $(B)/test/tests/gnp_test_util.o \
+    $(PORT_SHARED:%.c=$(B)/test/%.o) $(B)/test/host_sim/io/io_trace.o $(IO_SRCS:%.c=$(B)/test/%.o) \
+    $(B)/test/libgnp.a
+	$(call msg,LINK,$@)
+	$(Q)$(CC) $(SAN) $^ $(CMOCKA_LIBS) -lcjson -lm -o $@
 
-.PHONY: firmware emu-test firmware-bench
-# The default genome is the one make train leaves; a fresh clone trains first.
+# The default genome is the one make train leaves; a fresh clone has it
+# (genomes/trained.*), and without it make firmware trains first.
 firmware: deps
 	@if [ ! -f $(GENOME_H) ] && [ ! -f $(GENOME_H:.h=.json) ]; then \
 	  if [ "$(GENOME)" = trained ]; then \
@@ -578,67 +658,35 @@ firmware: deps
 	@$(MAKE) --no-print-directory $(FW_REPORTS)
 	@cat $(FW_REPORTS)
 
-# What emu-test needs built; tests/test_emu.sh does the comparisons.
-EMU_TEST_PREREQS := $(GNP) $(PORT)/fw_report.py \
-    $(foreach g,emu-rand1 emu-rand2,$(foreach t,microbit mps2,$(B)/fw/$(t)/t-$(g)/replay.elf)) \
-    $(B)/fw/robot/t-emu-rand1/robot.elf $(B)/fw/robotemu/t-emu-rand1/robot.elf \
-    $(EMU_DIR)/genomes/emu-rand1.json $(EMU_DIR)/genomes/emu-rand2.json
-TEST_PREREQS += $(EMU_TEST_PREREQS)
-TEST_BINS += $(B)/test/tests/test_trace
-# unit-test's own list was expanded above this section: name what it needs.
-unit-test: $(B)/test/tests/test_trace $(EMU_TEST_PREREQS)
-ifneq ($(shell command -v $(QEMU) 2>/dev/null),)
-TEST_SCRIPTS += tests/test_emu.sh
-endif
-$(B)/test/tests/test_trace: $(B)/test/tests/test_trace.o $(B)/test/tests/gnp_test_util.o \
-    $(PORT_SHARED:%.c=$(B)/test/%.o) $(B)/test/host_sim/io/io_trace.o $(IO_SRCS:%.c=$(B)/test/%.o) \
-    $(B)/test/libgnp.a
-	$(call msg,LINK,$@)
-	$(Q)$(CC) $(SAN) $^ $(CMOCKA_LIBS) -lcjson -lm -o $@
-
 emu-test: deps $(EMU_TEST_PREREQS)
 	@B=$(B) QEMU=$(QEMU) PYTHON=$(PYTHON) tests/test_emu.sh
 
-BENCH_IMAGES := $(foreach g,emu-rand1 emu-worst,$(foreach t,microbit mps2,$(B)/fw/$(t)/t-$(g)/bench.elf))
-# GENOME too, when it exists (the trained genome after make train).
-$(foreach t,microbit mps2,$(eval $(call FW_IMAGE_RULE,$(t),g-$(GENOME),$(GENOME_H),bench)))
-BENCH_IMAGES += $(if $(wildcard $(GENOME_H:.h=.json)),$(foreach t,microbit mps2,$(B)/fw/$(t)/g-$(GENOME)/bench.elf))
-RV_FLAGS := $(STRICT) -march=rv32imc -mabi=ilp32 -Os -ffreestanding -nostdlib -ffunction-sections \
-            -fdata-sections $(FW_INC)
-$(B)/rv32/%.o: %.c
+$(B)/rv32/%.o: %.c | deps
 	@mkdir -p $(@D)
 	$(call msg,CC-rv32,$<)
 	$(Q)$(RV_CC) $(RV_FLAGS) $(DEPFLAGS) -c $< -o $@
-
 $(B)/rv32/$(PORT)/gnp_mem.o: RV_FLAGS += -fno-tree-loop-distribute-patterns
-firmware-bench: deps $(GNP) $(BENCH_IMAGES) $(FW_SRCS:%.c=$(B)/rv32/%.o) $(B)/rv32/$(PORT)/gnp_mem.o \
+
+firmware-bench: deps $(GNP) $(BENCH_IMAGES) $(RV_OBJS) \
     $(EMU_DIR)/genomes/emu-rand1.json $(EMU_DIR)/genomes/emu-worst.json
-	@B=$(B) QEMU=$(QEMU) GENOME=$(GENOME) tests/test_emu_bench.sh
+	@if [ -f $(GENOME_H:.h=.json) ]; then $(MAKE) --no-print-directory $(GENOME_BENCH_IMAGES); fi
+	@if [ -f $(GENOME_H:.h=.json) ]; then g=$(GENOME); else g=; \
+	  echo "firmware-bench: no $(GENOME_H:.h=.json): GENOME=$(GENOME) is not measured, only the tests' genomes" \
+	       "(make train writes genomes/trained.json)"; \
+	fi; \
+	B=$(B) QEMU=$(QEMU) GENOME=$$g BENCH_STEPS=$(FW_BENCH_STEPS) tests/test_emu_bench.sh
 	@$(RV_SIZE) -t $(FW_SRCS:%.c=$(B)/rv32/%.o) | \
 	    awk '/TOTALS/ {printf "RISC-V rv32imc core (-Os): text %d, data %d, bss %d bytes\n", $$1, $$2, $$3}'
 	@# Linking proves the core needs nothing but itself, mem* and libgcc there too.
-	$(Q)$(RV_CC) $(RV_FLAGS) -Wl,-e,gnp_agent_step $(FW_SRCS:%.c=$(B)/rv32/%.o) \
-	    $(B)/rv32/$(PORT)/gnp_mem.o -lgcc -o $(B)/rv32/core.elf
+	$(Q)$(RV_CC) $(RV_FLAGS) -Wl,-e,gnp_agent_step $(RV_OBJS) -lgcc -o $(B)/rv32/core.elf
 	@echo "RISC-V rv32imc core links with -nostdlib -lgcc: $(B)/rv32/core.elf"
 
-# ---- experiments: implementation phase and reproduce (issue 5) ---------------------
-
-HOST_SRCS += host_sim/cli/cmd_eval.c
-# The analysis on a small fixed results directory (tests/data/results_small),
-# and gnp eval end to end.
-TEST_SCRIPTS += tests/test_analysis.sh tests/test_eval_cli.sh
-TEST_PREREQS += $(GNP)
-
+# ---- experiments: implementation phase and reproduce (issue 5) --------------------------
+#
 # make reproduce RESULTS=<name>: the paper's experiment into results/<name>
 # (host_sim/reproduce.sh says what each stage does).  Resumable: run it
-# again after an interruption.  Scale knobs: RUNS, GENERATIONS, POPULATION,
-# REPS, IMPL_STEPS, CASES, SEED, THREADS.
-RESULTS ?= paper
-# The paper does not state its generations; 200 (docs/experiments.md).
-REPRO_VARS = RESULTS=results/$(RESULTS) GNP=$(GNP) PYTHON=$(PYTHON) GENERATIONS=$(or $(GENERATIONS),200) \
-             $(foreach v,CASES RUNS POPULATION REPS IMPL_STEPS TRAIN_TRACE_STEPS SEED THREADS,\
-               $(if $($(v)),$(v)="$($(v))"))
-.PHONY: reproduce reproduce-quick analysis
+# again after an interruption.
+
 reproduce: deps $(GNP)
 	$(REPRO_VARS) host_sim/reproduce.sh
 
@@ -652,7 +700,7 @@ reproduce-quick: deps $(GNP)
 analysis: deps
 	$(PYTHON) analysis/analyze.py results/$(RESULTS)
 
-# ---- reports ------------------------------------------------------------------
+# ---- reports ------------------------------------------------------------------------------
 
 $(B)/host/tools/gnp_sizes: tests/gnp_sizes.c $(B)/host/libgnp.a
 	@mkdir -p $(@D)
@@ -660,7 +708,7 @@ $(B)/host/tools/gnp_sizes: tests/gnp_sizes.c $(B)/host/libgnp.a
 
 # The agent's size on the target itself (pointers are 4 bytes there): the
 # size of an object declared as sizeof(gnp_agent_t) bytes, read back by nm.
-$(B)/arm/tools/agent_size.o: firmware/include/gnp/gnp_agent.h
+$(B)/arm/tools/agent_size.o: firmware/include/gnp/gnp_agent.h | deps
 	@mkdir -p $(@D)
 	$(Q)printf '#include "gnp/gnp_agent.h"\nconst char gnp_agent_size[sizeof(gnp_agent_t)] = {0};\n' | \
 	  $(ARM_CC) $(ARM_CFLAGS) -x c -c - -o $@
@@ -674,4 +722,5 @@ sizes: $(B)/host/tools/gnp_sizes $(B)/arm/libgnp.a $(B)/arm/tools/agent_size.o
 clean:
 	rm -rf $(B)
 
--include $(shell find $(B) -name '*.d' 2>/dev/null)
+# The compilers' dependency files (-MMD).
+-include $(shell find $(B) -type f -name '*.d' 2>/dev/null)

@@ -15,8 +15,10 @@
 # Traces: synthetic (gnp record --synthetic), long, learning on and off, for
 # a random 61-node genome, for the worst case of the core's work bound
 # (only judgment nodes, epsilon 1 so that both stages always draw twice),
-# and for GENOME if genomes/$GENOME.json exists.  The bench images also
-# write the replay result, which must equal the host's.
+# and for GENOME when it is set (make firmware-bench sets it when
+# genomes/$GENOME.json exists, and says so when not; set, the file must
+# exist).  The bench images also write the replay result, which must equal
+# the host's.
 set -u
 B=${B:-build}
 QEMU=${QEMU:-qemu-system-arm}
@@ -26,6 +28,11 @@ STEPS=${BENCH_STEPS:-20000}
 dir=$(mktemp -d "${TMPDIR:-/tmp}/gnp_bench.XXXXXX")
 trap 'rm -rf "$dir"' EXIT
 status=0
+tests/need_tools.sh firmware-bench "$QEMU" timeout || exit 1
+if [ -n "${GENOME:-}" ] && [ ! -f "$ROOT/genomes/$GENOME.json" ]; then
+    echo "firmware-bench: GENOME=$GENOME but genomes/$GENOME.json does not exist" >&2
+    exit 1
+fi
 
 # bench LABEL TAG GENOME_JSON RECORD_ARGS...
 bench() {
@@ -68,7 +75,7 @@ bench "random genome, learning off" t-emu-rand1 "$R1" $S --seed 2 --learning off
 bench "random genome, learning on (B)" t-emu-rand1 "$R1" $S --seed 3 --epsilon 0.15 --alpha 0.70
 bench "worst case, eps 1, learning on" t-emu-worst "$W" $S --seed 4 --epsilon 1
 bench "worst case, eps 1, learning off" t-emu-worst "$W" $S --seed 5 --epsilon 1 --learning off
-if [ -n "${GENOME:-}" ] && [ -f "$ROOT/genomes/$GENOME.json" ]; then
+if [ -n "${GENOME:-}" ]; then
     # The deployed case: the trained genome in the implementation arena,
     # 3000 steps learning on-line (the paper's implementation phase), and
     # the same without learning; then synthetic data for the same genome.
