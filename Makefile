@@ -72,6 +72,9 @@ FW_BENCH_STEPS    ?= 20000
 # make fuzz-io-genome: seconds of fuzzing.
 FUZZ_SECONDS      ?= 60
 
+# make check-targets: make -j of each target it runs.
+CHECK_JOBS     ?= 2
+
 # ==== END OF USER SETTINGS ====
 
 ifeq ($(V),0)
@@ -321,7 +324,7 @@ REPRO_VARS = RESULTS=results/$(RESULTS) GNP=$(GNP) PYTHON=$(PYTHON) GENERATIONS=
 .SECONDARY:
 .PHONY: all help deps test unit-test gnp firmware-lib check-nomalloc sizes clean train \
         bench sim-plots fuzz-io-genome firmware emu-test firmware-bench reproduce \
-        reproduce-quick analysis
+        reproduce-quick analysis check-targets
 
 all: firmware-lib gnp
 
@@ -342,6 +345,7 @@ help:
 	@echo "make check-nomalloc  fail if the core uses heap, stdio, floats or mutable globals"
 	@echo "make sizes           agent RAM (sizeof) and the Cortex-M0+ library size"
 	@echo "make fuzz-io-genome  libFuzzer on the genome file reader (FUZZ_SECONDS)"
+	@echo "make check-targets   every target above from a fresh clone and an empty build/"
 	@echo "make clean           remove build/"
 	@echo "V=1 shows full command lines; B=DIR builds elsewhere than build/"
 
@@ -718,6 +722,15 @@ sizes: $(B)/host/tools/gnp_sizes $(B)/arm/libgnp.a $(B)/arm/tools/agent_size.o
 	@hex=$$($(ARM_NM) -S $(B)/arm/tools/agent_size.o | awk '/gnp_agent_size/ {print $$2}'); \
 	  printf 'agent state on Cortex-M0+: %d bytes RAM\n' "0x$$hex"
 	@$(ARM_SIZE) -t $(B)/arm/libgnp.a | awk '/TOTALS/ {printf "Cortex-M0+ core: text %d, data %d, bss %d bytes\n", $$1, $$2, $$3}'
+
+# ---- checks of the build itself (docs/build.md) ---------------------------------------------
+#
+# Not part of make test.  check-targets: every target of make help from a
+# fresh clone of HEAD with an empty build/, at a small scale where the
+# target is long.
+
+check-targets:
+	@CHECK_JOBS=$(CHECK_JOBS) CHECK_LOGS=$(B)/check-targets tests/check_targets.sh
 
 clean:
 	rm -rf $(B)
