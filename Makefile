@@ -74,6 +74,12 @@ FUZZ_SECONDS      ?= 60
 
 # make check-targets: make -j of each target it runs.
 CHECK_JOBS     ?= 2
+# make check-fresh-machine: the cached pristine root (make clean removes it
+# with build/; put it elsewhere to keep it), the Debian release and mirrors.
+FRESH_ROOT     ?= $(B)/fresh-root
+FRESH_SUITE    ?= bookworm
+FRESH_MIRROR   ?= http://deb.debian.org/debian
+FRESH_SECURITY ?= http://deb.debian.org/debian-security
 
 # ==== END OF USER SETTINGS ====
 
@@ -90,7 +96,7 @@ endif
 # make deps installs DEPS_PKGS: everything make test and make train need,
 # and every target shares.  A package that one target alone needs is
 # installed by that target, with the same check: valgrind (bench), clang
-# and its fuzzer runtime (fuzz-io-genome).
+# and its fuzzer runtime (fuzz-io-genome), debootstrap (check-fresh-machine).
 # libnewlib-arm-none-eabi is only a Recommends of gcc-arm-none-eabi, which
 # --no-install-recommends drops: the core needs no libc, but
 # tests/test_check_nomalloc.sh compiles an object that includes <stdio.h>.
@@ -100,6 +106,7 @@ DEPS_PKGS  := libbox2d-dev libcmocka-dev libcjson-dev libinih-dev qemu-system-ar
               python3-matplotlib python3-scipy python3-numpy graphviz fonts-dejavu-core
 BENCH_PKGS := valgrind
 FUZZ_PKGS  := clang libclang-rt-dev
+FRESH_PKGS := debootstrap
 
 # $(call need_pkgs,WHO,PACKAGES), a recipe line: quick when everything is
 # present (one dpkg-query per package).  As root it installs what is missing
@@ -324,7 +331,7 @@ REPRO_VARS = RESULTS=results/$(RESULTS) GNP=$(GNP) PYTHON=$(PYTHON) GENERATIONS=
 .SECONDARY:
 .PHONY: all help deps test unit-test gnp firmware-lib check-nomalloc sizes clean train \
         bench sim-plots fuzz-io-genome firmware emu-test firmware-bench reproduce \
-        reproduce-quick analysis check-targets
+        reproduce-quick analysis check-targets check-fresh-machine
 
 all: firmware-lib gnp
 
@@ -346,6 +353,7 @@ help:
 	@echo "make sizes           agent RAM (sizeof) and the Cortex-M0+ library size"
 	@echo "make fuzz-io-genome  libFuzzer on the genome file reader (FUZZ_SECONDS)"
 	@echo "make check-targets   every target above from a fresh clone and an empty build/"
+	@echo "make check-fresh-machine  make test and make train in a fresh Debian 12 chroot (root)"
 	@echo "make clean           remove build/"
 	@echo "V=1 shows full command lines; B=DIR builds elsewhere than build/"
 
@@ -725,15 +733,23 @@ sizes: $(B)/host/tools/gnp_sizes $(B)/arm/libgnp.a $(B)/arm/tools/agent_size.o
 
 # ---- checks of the build itself (docs/build.md) ---------------------------------------------
 #
-# Not part of make test.  check-targets: every target of make help from a
-# fresh clone of HEAD with an empty build/, at a small scale where the
-# target is long.
+# Neither is part of make test.  check-targets: every target of make help
+# from a fresh clone of HEAD with an empty build/, at a small scale where
+# the target is long.  check-fresh-machine: the README's two commands in a
+# Debian 12 minbase chroot (root only; 10-25 minutes).
 
 check-targets:
 	@CHECK_JOBS=$(CHECK_JOBS) CHECK_LOGS=$(B)/check-targets tests/check_targets.sh
 
-clean:
-	rm -rf $(B)
+check-fresh-machine:
+	@$(call need_pkgs,check-fresh-machine,$(FRESH_PKGS))
+	@FRESH_ROOT=$(FRESH_ROOT) FRESH_SUITE=$(FRESH_SUITE) FRESH_MIRROR=$(FRESH_MIRROR) \
+	  FRESH_SECURITY=$(FRESH_SECURITY) tests/check_fresh_machine.sh
 
-# The compilers' dependency files (-MMD).
--include $(shell find $(B) -type f -name '*.d' 2>/dev/null)
+# --one-file-system: never descend into a mount (a chroot of
+# check-fresh-machine has /dev bind-mounted while it runs).
+clean:
+	rm -rf --one-file-system $(B)
+
+# The compilers' dependency files (-MMD), not those of a chroot's files.
+-include $(shell find $(B) -path $(FRESH_ROOT) -prune -o -type f -name '*.d' -print 2>/dev/null)

@@ -1,0 +1,180 @@
+#!/bin/sh
+# check_fresh_machine.sh - make check-fresh-machine: the README's two
+# commands on a really fresh Debian 12, as root in a chroot.
+#
+# A pre-provisioned machine cannot show that `make deps` installs all the
+# project needs; a root with nothing but the baseline can.  Stages:
+#   base     once, then cached: debootstrap --variant=minbase, plus make,
+#            gcc, g++ and git (the baseline a user is told to have), package
+#            lists and downloads removed; kept as the tarball
+#            $FRESH_ROOT/base-$FRESH_SUITE.tar, which holds none of the
+#            project's packages
+#   unpack   a new root from that tarball, every run
+#   clone    git clone of this repository's committed HEAD (untracked or
+#            uncommitted files cannot stand in for a missing one)
+#   test     make test  (the README's first command; make deps installs the
+#            packages)
+#   train    make train (the second)
+#   status   git status --porcelain must be empty in the clone
+#   retest   make test again: the same count as the first run, so no test
+#            depended on what the first run happened to install
+#   targets  make check-targets in the chroot: every target of make help
+#            from a clean tree, on the fresh machine
+# Each stage's output is in $FRESH_ROOT/logs/<stage>.log; a failing stage
+# prints its last lines.  The chroot has /proc, /dev, /dev/pts and /sys
+# bind-mounted only while a stage runs there, and a trap unmounts them
+# whatever happens.  The unpacked root is removed after a passing run and
+# kept after a failing one, to look into.
+#
+# Settings (the Makefile passes them): FRESH_ROOT (the cache), FRESH_SUITE,
+# FRESH_MIRROR, FRESH_SECURITY (mirrors).  The host's apt network settings
+# (proxy, Check-Valid-Until, Check-Date) are copied into the chroot.
+set -u
+FRESH_ROOT=${FRESH_ROOT:-build/fresh-root}
+SUITE=${FRESH_SUITE:-bookworm}
+MIRROR=${FRESH_MIRROR:-http://deb.debian.org/debian}
+SECURITY=${FRESH_SECURITY:-http://deb.debian.org/debian-security}
+BASELINE="make gcc g++ git"
+REPO=/root/gnp-tsrl
+
+say() { echo "check-fresh-machine: $*"; }
+die() { echo "check-fresh-machine: $*" >&2; exit 1; }
+
+[ "$(id -u)" = 0 ] || die "must run as root (debootstrap, chroot, mount)"
+command -v debootstrap >/dev/null || die "debootstrap not found (make check-fresh-machine installs it)"
+src=$(git rev-parse --show-toplevel) || die "not in a git repository"
+head=$(git -C "$src" rev-parse HEAD) || exit 1
+mkdir -p "$FRESH_ROOT/logs" && FRESH_ROOT=$(cd "$FRESH_ROOT" && pwd -P) || exit 1
+LOGS=$FRESH_ROOT/logs
+base=$FRESH_ROOT/base-$SUITE.tar
+root=$FRESH_ROOT/root
+t0=$(date +%s)
+
+# ---- mounts ------------------------------------------------------------------
+MOUNTS="proc dev dev/pts sys"
+mounted() { grep -q " $1 " /proc/mounts; }
+unmount_all() { # DIR: unmount whatever this script mounted under DIR
+    for m in sys dev/pts dev proc; do
+        if mounted "$1/$m"; then umount "$1/$m" 2>/dev/null || umount -l "$1/$m"; fi
+    done
+}
+mount_all() { # DIR
+    for m in $MOUNTS; do
+        mkdir -p "$1/$m" && mount --bind "/$m" "$1/$m" || { echo "cannot bind-mount /$m on $1/$m"; return 1; }
+    done
+}
+# Remove a root only with nothing mounted in it, and never across a mount.
+remove_root() { # DIR
+    unmount_all "$1"
+    if grep -q " $1/" /proc/mounts; then echo "something is still mounted under $1: not removing it"; return 1; fi
+    rm -rf --one-file-system "$1"
+}
+current=
+cleanup() { [ -z "$current" ] || unmount_all "$current"; }
+trap cleanup EXIT
+trap 'exit 130' INT TERM
+
+# in_root DIR COMMAND: run COMMAND with sh in the chroot DIR, as root, with
+# a clean environment (no MAKEFLAGS, PATH or TMPDIR of the host).
+in_root() {
+    current=$1
+    mount_all "$1" || { unmount_all "$1"; return 1; }
+    env -i HOME=/root PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin TERM=dumb \
+        chroot "$1" /bin/sh -c "$2"
+    rc=$?
+    unmount_all "$1"
+    current=
+    return $rc
+}
+
+# stage NAME COMMAND...: run, log, time; on failure show the log's end and stop.
+stage() {
+    name=$1
+    shift
+    say "$name: started"
+    s=$(date +%s)
+    "$@" >"$LOGS/$name.log" 2>&1
+    rc=$?
+    secs=$(($(date +%s) - s))
+    if [ $rc -ne 0 ]; then
+        tail -n 40 "$LOGS/$name.log" | sed 's/^/  | /'
+        die "$name: FAILED after $secs s (exit $rc; log $LOGS/$name.log; root kept in $root)"
+    fi
+    say "$name: ok in $secs s"
+}
+
+# ---- base: the pristine root, once --------------------------------------------
+# The settings the tarball was made with: another suite, mirror or baseline
+# makes a new one.
+key="suite=$SUITE mirror=$MIRROR security=$SECURITY baseline=$BASELINE"
+apt_network() { apt-config dump | grep -E '^Acquire::(https?::Proxy|Check-Valid-Until|Check-Date) '; }
+make_base() {
+    b=$FRESH_ROOT/base.tmp
+    remove_root "$b" || return 1
+    debootstrap --variant=minbase "$SUITE" "$b" "$MIRROR" || return 1
+    printf 'deb %s %s main\ndeb %s %s-updates main\ndeb %s %s-security main\n' \
+        "$MIRROR" "$SUITE" "$MIRROR" "$SUITE" "$SECURITY" "$SUITE" >"$b/etc/apt/sources.list"
+    # The host reaches the mirror through these (a proxy, a snapshot's dates).
+    apt_network >"$b/etc/apt/apt.conf.d/99host-network" || rm -f "$b/etc/apt/apt.conf.d/99host-network"
+    echo "apt settings from the host: $(cat "$b/etc/apt/apt.conf.d/99host-network" 2>/dev/null)"
+    cp -L /etc/resolv.conf "$b/etc/resolv.conf" || return 1
+    in_root "$b" "export DEBIAN_FRONTEND=noninteractive; apt-get update -q &&
+        apt-get install -y -q --no-install-recommends $BASELINE && apt-get clean &&
+        rm -rf /var/lib/apt/lists/*" || return 1
+    # Fresh means fresh: none of the project's packages may be in the cache.
+    for p in libbox2d-dev libcmocka-dev qemu-system-arm gcc-arm-none-eabi python3-matplotlib; do
+        if chroot "$b" dpkg-query -W -f='${db:Status-Status}\n' "$p" 2>/dev/null | grep -qx installed; then
+            echo "base root has $p installed"
+            return 1
+        fi
+    done
+    rm -f "$b/etc/resolv.conf"
+    tar -C "$b" -cf "$base.tmp" . && mv "$base.tmp" "$base" && echo "$key" >"$base.key" || return 1
+    remove_root "$b"
+}
+if [ -f "$base" ] && [ "$(cat "$base.key" 2>/dev/null)" = "$key" ]; then
+    say "base: cached $base ($(du -m "$base" | cut -f1) MB, made $(date -r "$base" '+%Y-%m-%d %H:%M'))"
+else
+    stage base make_base
+fi
+
+# ---- a fresh root, the repository, the README's commands ------------------------
+# The host's name server, as a new machine would get its own.
+unpack() {
+    remove_root "$root" || return 1
+    mkdir -p "$root" && tar -C "$root" -xpf "$base" && cp -L /etc/resolv.conf "$root/etc/resolv.conf"
+}
+stage unpack unpack
+clone() {
+    git clone --quiet --no-checkout "$src" "$root$REPO" &&
+        git -C "$root$REPO" checkout --quiet --detach "$head" &&
+        [ "$(git -C "$root$REPO" rev-parse HEAD)" = "$head" ]
+}
+stage clone clone
+say "clone: HEAD $(git -C "$src" log -1 --format='%h %s' "$head")"
+[ -z "$(git -C "$src" status --porcelain --untracked-files=no)" ] ||
+    say "clone: note: uncommitted changes in $src are not checked (only HEAD is)"
+
+summary() { sed -n 's/^\([0-9]* passed, [0-9]* failed\)$/\1/p' "$LOGS/$1.log" | tail -n 1; }
+stage test in_root "$root" "cd $REPO && make test"
+first=$(summary test)
+say "test: $first"
+stage train in_root "$root" "cd $REPO && make train"
+tail -n 2 "$LOGS/train.log" | sed 's/^/check-fresh-machine: train: /'
+status() {
+    dirty=$(git -C "$root$REPO" status --porcelain)
+    [ -z "$dirty" ] || { echo "git status --porcelain in the clone is not empty:"; echo "$dirty"; return 1; }
+}
+stage status status
+stage retest in_root "$root" "cd $REPO && make test"
+second=$(summary retest)
+say "retest: $second"
+[ -n "$first" ] && [ "$first" = "$second" ] ||
+    die "the first make test said '$first', the second '$second': the first run left tests out"
+stage targets in_root "$root" "cd $REPO && make check-targets"
+say "targets: $(sed -n 's/^\([0-9]* passed, [0-9]* failed\)$/\1/p' "$LOGS/targets.log")"
+stage status-after-targets status
+
+remove_root "$root" || die "cannot remove $root"
+total=$(($(date +%s) - t0))
+say "passed in $((total / 60)) min $((total % 60)) s (logs in $LOGS)"
