@@ -69,18 +69,33 @@ remove_root() { # DIR
     if grep -q " $1/" /proc/mounts; then echo "something is still mounted under $1: not removing it"; return 1; fi
     rm -rf --one-file-system "$1"
 }
+# On an interrupt, what still runs in the chroot (started by this script,
+# found by its root directory) is stopped first, so the mounts come free.
+kill_inside() { # DIR
+    for p in /proc/[0-9]*; do
+        [ "$(readlink "$p/root" 2>/dev/null)" != "$1" ] || kill "${p#/proc/}" 2>/dev/null
+    done
+}
 current=
-cleanup() { [ -z "$current" ] || unmount_all "$current"; }
+cleanup() {
+    [ -n "$current" ] || return 0
+    kill_inside "$current"
+    sleep 1
+    unmount_all "$current"
+}
 trap cleanup EXIT
 trap 'exit 130' INT TERM
 
 # in_root DIR COMMAND: run COMMAND with sh in the chroot DIR, as root, with
-# a clean environment (no MAKEFLAGS, PATH or TMPDIR of the host).
+# a clean environment (no MAKEFLAGS, PATH or TMPDIR of the host).  In the
+# background, waited for: the shell runs a trap only between commands, and
+# wait is the one it interrupts.
 in_root() {
     current=$1
     mount_all "$1" || { unmount_all "$1"; return 1; }
     env -i HOME=/root PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin TERM=dumb \
-        chroot "$1" /bin/sh -c "$2"
+        chroot "$1" /bin/sh -c "$2" </dev/null &
+    wait $!
     rc=$?
     unmount_all "$1"
     current=
@@ -170,7 +185,7 @@ stage retest in_root "$root" "cd $REPO && make test"
 second=$(summary retest)
 say "retest: $second"
 [ -n "$first" ] && [ "$first" = "$second" ] ||
-    die "the first make test said '$first', the second '$second': the first run left tests out"
+    die "the first make test said '$first', the second '$second': the first run left tests out (root kept in $root)"
 stage targets in_root "$root" "cd $REPO && make check-targets"
 say "targets: $(sed -n 's/^\([0-9]* passed, [0-9]* failed\)$/\1/p' "$LOGS/targets.log")"
 stage status-after-targets status
