@@ -64,6 +64,17 @@ REPS              ?=
 IMPL_STEPS        ?=
 TRAIN_TRACE_STEPS ?=
 
+# make behaviour: GENOME's behaviour metrics from every start of this arena,
+# BEHAVIOUR_REPS repetitions each.
+BEHAVIOUR_ARENA ?= host_sim/arenas/implementation.arena
+BEHAVIOUR_REPS  ?= 3
+
+# make study, study-quick, study-plan, study-report (docs/experiments.md,
+# "The study"): configs/study_$(STUDY).ini into results/$(STUDY); SHARD=I/N
+# runs one shard; THREADS as for make train.
+STUDY ?= paper
+SHARD ?=
+
 # make bench: episodes timed, and episodes run under callgrind.
 BENCH_EPISODES    ?= 200
 BENCH_CG_EPISODES ?= 50
@@ -168,7 +179,7 @@ PORT     := firmware/port
 # pool (docs/simulator.md).
 SIM_SRCS     := host_sim/sim/sim_rng.c host_sim/sim/sim_robot.c host_sim/sim/sim_ir.c \
                 host_sim/sim/sim_arena.c host_sim/sim/sim_world.c host_sim/sim/sim_episode.c \
-                host_sim/sim/sim_batch.c
+                host_sim/sim/sim_batch.c host_sim/sim/sim_behaviour.c
 SIM_CXX_SRCS := host_sim/sim/sim_box2d.cpp
 # Genome files are JSON read with cJSON; export writes the C header the
 # firmware compiles in (docs/genome-format.md).
@@ -185,7 +196,7 @@ PORT_SHARED  := $(PORT)/gnp_control.c $(PORT)/gnp_trace.c $(PORT)/gnp_replay.c
 HOST_SRCS     := $(SIM_SRCS) host_sim/cli/cmd_run.c host_sim/cli/cmd_bench.c \
                  $(IO_SRCS) host_sim/cli/cmd_export.c host_sim/cli/cmd_validate.c \
                  $(GA_SRCS) host_sim/cli/cmd_train.c \
-                 host_sim/cli/gnp_main.c host_sim/cli/cli_args.c \
+                 host_sim/cli/gnp_main.c host_sim/cli/cli_args.c host_sim/cli/cli_model.c \
                  $(PORT_SHARED) host_sim/io/io_trace.c host_sim/cli/cmd_record.c host_sim/cli/cmd_replay.c \
                  host_sim/cli/cmd_eval.c
 HOST_CXX_SRCS := $(SIM_CXX_SRCS)
@@ -209,6 +220,9 @@ GA_TEST_OBJS  := $(GA_SRCS:%.c=$(B)/test/%.o)
 # follower, a genome file committed with the project (not optional).
 WALL_FOLLOWER := genomes/wall_follower.json
 SIM_PLOTS     := $(B)/sim-plots
+# make arena-plots: every shipped arena (the figure of docs/experiments.md).
+ARENA_FILES   := $(addprefix host_sim/arenas/,training.arena implementation.arena open_room.arena \
+                 maze.arena cluttered.arena)
 
 # ---- firmware images (firmware/port) --------------------------------------------------
 #
@@ -286,7 +300,7 @@ RV_OBJS             := $(FW_SRCS:%.c=$(B)/rv32/%.o) $(B)/rv32/$(PORT)/gnp_mem.o
 # whose tool is missing fails saying so.
 
 CORE_TESTS    := fixed rng fuzzy reward sarsa genome agent
-SIM_TESTS     := sim_ir sim_robot sim_arena sim_world sim_episode sim_determinism
+SIM_TESTS     := sim_ir sim_robot sim_arena sim_world sim_episode sim_determinism sim_behaviour
 IO_TESTS      := io_genome io_export
 GA_TESTS      := ga_ops ga_config ga_population ga_train
 SIM_TEST_BINS := $(SIM_TESTS:%=$(B)/test/tests/test_%)
@@ -302,13 +316,18 @@ TEST_BINS := $(CORE_TESTS:%=$(B)/test/tests/test_%) $(CORE_TESTS:%=$(B)/small/te
              $(SIM_TEST_BINS) $(B)/sim-O0/tests/test_sim_determinism \
              $(B)/sim-O2/tests/test_sim_determinism \
              $(IO_TEST_BINS) $(GA_TEST_BINS) $(B)/test/tests/test_trace
-# The no-malloc check bites; gnp run / bench and the plot scripts; the
-# exported header compiled strictly and run; gnp train (resume after kill
+# The no-malloc check bites; gnp run / bench and the plot scripts;
+# plot_arenas.py on the shipped arenas; the exported header compiled
+# strictly and run; gnp train (resume after kill
 # -9, thread counts, bad input); host vs QEMU byte for byte; the analysis
-# on a fixed results directory; gnp eval.
-TEST_SCRIPTS := tests/test_check_nomalloc.sh tests/test_sim_cli.sh tests/test_io_export_header.sh \
+# on a fixed results directory; gnp eval; the study's report on a fixed
+# results directory (tests/data/study_small), and its driver: the plan,
+# --list, refusals, shards, an interrupted run resumed.
+TEST_SCRIPTS := tests/test_check_nomalloc.sh tests/test_sim_cli.sh tests/test_arenas.sh \
+                tests/test_io_export_header.sh \
                 tests/test_train_resume.sh tests/test_train_threads.sh tests/test_train_cli.sh \
-                tests/test_emu.sh tests/test_analysis.sh tests/test_eval_cli.sh
+                tests/test_emu.sh tests/test_analysis.sh tests/test_eval_cli.sh \
+                tests/test_study_report.sh tests/test_study_driver.sh
 # The exported-header check compiles a header with the core's own flags,
 # which are written where it finds them; io_export_run_json is the same
 # run done from the JSON file.
@@ -319,8 +338,10 @@ TEST_PREREQS    := $(B)/arm/libgnp.a $(GNP) $(IO_TEST_PREREQS) $(EMU_TEST_PREREQ
 TRAIN_FLAGS = --preset $(PRESET) $(if $(GENERATIONS),--generations $(GENERATIONS)) \
               $(if $(POPULATION),--population $(POPULATION)) $(if $(SEED),--seed $(SEED)) \
               $(if $(THREADS),--threads $(THREADS))
-# The paper does not state its generations; 200 (docs/experiments.md).
-REPRO_VARS = RESULTS=results/$(RESULTS) GNP=$(GNP) PYTHON=$(PYTHON) GENERATIONS=$(or $(GENERATIONS),200) \
+# The paper does not state its generations: the presets' 1000, the GNP-RL
+# lineage's 300,000 evaluations (docs/experiments.md).
+STUDY_FLAGS = --gnp $(GNP) $(if $(SHARD),--shard $(SHARD)) $(if $(THREADS),--threads $(THREADS))
+REPRO_VARS = RESULTS=results/$(RESULTS) GNP=$(GNP) PYTHON=$(PYTHON) GENERATIONS=$(GENERATIONS) \
              $(foreach v,CASES RUNS POPULATION REPS IMPL_STEPS TRAIN_TRACE_STEPS SEED THREADS,\
                $(if $($(v)),$(v)="$($(v))"))
 
@@ -331,7 +352,8 @@ REPRO_VARS = RESULTS=results/$(RESULTS) GNP=$(GNP) PYTHON=$(PYTHON) GENERATIONS=
 .SECONDARY:
 .PHONY: all help deps test unit-test gnp firmware-lib check-nomalloc sizes clean train \
         bench sim-plots fuzz-io-genome firmware emu-test firmware-bench reproduce \
-        reproduce-quick analysis check-targets check-fresh-machine
+        reproduce-quick analysis behaviour study study-quick study-plan study-report arena-plots \
+        check-targets check-fresh-machine
 
 all: firmware-lib gnp
 
@@ -347,7 +369,13 @@ help:
 	@echo "make reproduce       the paper's experiment into results/RESULTS (RUNS GENERATIONS ...)"
 	@echo "make reproduce-quick every stage of it at a small scale (a few minutes)"
 	@echo "make analysis        remake tables, figures and REPORT.md of results/RESULTS"
+	@echo "make behaviour       does GENOME follow walls? metrics per start, trajectories"
+	@echo "make study           the factorial study of configs/study_STUDY.ini into results/STUDY"
+	@echo "make study-quick     every stage of the study at a small scale (under a minute)"
+	@echo "make study-plan      the study's plan, units and compute estimate (STUDY)"
+	@echo "make study-report    remake the study's report from results/STUDY"
 	@echo "make sim-plots       the simulator's documentation figures"
+	@echo "make arena-plots     every arena with its start poses (docs/img/arenas.png)"
 	@echo "make firmware-lib    the core for the host and for Cortex-M0+, with sizes"
 	@echo "make check-nomalloc  fail if the core uses heap, stdio, floats or mutable globals"
 	@echo "make sizes           agent RAM (sizeof) and the Cortex-M0+ library size"
@@ -513,6 +541,13 @@ sim-plots: deps $(GNP)
 	$(Q)$(GNP) bench --ir-sweep $(SIM_PLOTS)/ir-sweep.csv
 	$(Q)$(PYTHON) analysis/sensor_response.py $(SIM_PLOTS)/ir-sweep.csv -o $(SIM_PLOTS)/ir-response.png
 	@echo "sim-plots: $(SIM_PLOTS)/wall-follower-training.png wall-follower-implementation.png ir-response.png"
+
+# `make arena-plots`: every arena with its start poses, the figure of
+# docs/experiments.md (docs/img/arenas.png is a copy of it).
+arena-plots: deps
+	@mkdir -p $(B)/arena-plots
+	$(Q)$(PYTHON) analysis/plot_arenas.py $(ARENA_FILES) -o $(B)/arena-plots/arenas.png
+	@echo "arena-plots: $(B)/arena-plots/arenas.png"
 
 # ---- host_sim: genome files and export (host_sim/io) ----------------------------------
 #
@@ -711,6 +746,43 @@ reproduce-quick: deps $(GNP)
 # Remake the tables, figures and report of results/<name> from its files.
 analysis: deps
 	$(PYTHON) analysis/analyze.py results/$(RESULTS)
+
+# make behaviour: does GENOME (default trained) follow walls?  It runs from
+# every start of BEHAVIOUR_ARENA, learning on, noise on, BEHAVIOUR_REPS
+# repetitions each, for 3000 steps.  It prints the behaviour metrics per start
+# against the goal (analysis/behaviour.py) and draws the trajectories (seed 1)
+# into $(B)/behaviour/.  A goal not met is reported, not a make failure.
+behaviour: deps $(GNP)
+	@mkdir -p $(B)/behaviour
+	$(Q)$(GNP) eval -a $(BEHAVIOUR_ARENA) -r $(BEHAVIOUR_REPS) -o $(B)/behaviour/$(GENOME).csv \
+	    $(GENOME_H:.h=.json) 2>/dev/null
+	$(Q)rm -f $(B)/behaviour/$(GENOME)-*.csv
+	$(Q)for s in $$(sed -n 's/^start \([^ ]*\).*/\1/p' $(BEHAVIOUR_ARENA)); do \
+	  $(GNP) run -g $(GENOME_H:.h=.json) -a $(BEHAVIOUR_ARENA) --start $$s -n 3000 \
+	    -o $(B)/behaviour/$(GENOME)-$$s.csv >/dev/null || exit 1; done
+	$(Q)$(PYTHON) analysis/plot_trajectory.py $(B)/behaviour/$(GENOME)-*.csv \
+	    -o $(B)/behaviour/$(GENOME).png
+	@echo "behaviour: trajectories in $(B)/behaviour/$(GENOME).png"
+	@# A goal not met is a finding (exit 1 of behaviour.py), not a failure of make.
+	$(Q)$(PYTHON) analysis/behaviour.py $(B)/behaviour/$(GENOME).csv || [ $$? -eq 1 ]
+
+# ---- the study (issue 10 item 4) ----------------------------------------------------------
+#
+# make study STUDY=name: the factorial study that configs/study_<name>.ini
+# declares, trained, evaluated and reported into results/<name>/ by
+# host_sim/study.py.  Resumable unit by unit: run it again after an
+# interruption.  study-plan: the plan and its compute estimate;
+# study-report: remake the report from the files.
+
+study: deps $(GNP)
+	$(PYTHON) host_sim/study.py configs/study_$(STUDY).ini --results results/$(STUDY) $(STUDY_FLAGS)
+# Every stage of the study's design at a small scale (configs/study_quick.ini).
+study-quick: deps $(GNP)
+	$(PYTHON) host_sim/study.py configs/study_quick.ini --results results/study-quick $(STUDY_FLAGS)
+study-plan: deps
+	$(PYTHON) host_sim/study.py configs/study_$(STUDY).ini --results results/$(STUDY) --dry-run
+study-report: deps
+	$(PYTHON) analysis/study_report.py results/$(STUDY)
 
 # ---- reports ------------------------------------------------------------------------------
 

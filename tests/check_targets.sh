@@ -41,9 +41,16 @@ args_of() {
     reproduce) echo "RESULTS=check RUNS=2 GENERATIONS=2 POPULATION=20 REPS=1 IMPL_STEPS=100 TRAIN_TRACE_STEPS=100" ;;
     reproduce-quick) echo "RUNS=2 GENERATIONS=2 POPULATION=20 REPS=1 IMPL_STEPS=100 TRAIN_TRACE_STEPS=100" ;;
     analysis) echo "RESULTS=quick" ;;
+    study) echo "STUDY=quick" ;;
+    study-report) echo "STUDY=study-quick" ;;
     fuzz-io-genome) echo "FUZZ_SECONDS=5" ;;
     esac
 }
+# Targets that work on the files a reproduction or a study left read those
+# of the tiny reproduce-quick / the study-quick run above, copied into their
+# clone (results/ is not committed).
+results_made() { case $1 in reproduce-quick) echo quick ;; study-quick) echo study-quick ;; esac; }
+results_read() { case $1 in analysis) echo quick ;; study-report) echo study-quick ;; esac; }
 not_run_why() {
     case $1 in
     check-targets) echo "this script itself" ;;
@@ -75,12 +82,11 @@ for t in $targets; do
         echo "check-targets: cannot clone for $t" >&2; exit 2
     }
     : >"$log"
-    # make analysis works on the files a reproduction left: those of the
-    # tiny reproduce-quick above, copied in (results/ is not committed).
-    if [ "$t" = analysis ]; then
+    r=$(results_read "$t")
+    if [ -n "$r" ]; then
         mkdir -p "$clone/results"
-        cp -r "$tmp/results-quick" "$clone/results/quick" 2>/dev/null ||
-            echo "check-targets: no results/quick from reproduce-quick to analyse" >"$log"
+        cp -r "$tmp/results/$r" "$clone/results/$r" 2>/dev/null ||
+            echo "check-targets: no results/$r from an earlier target to read" >"$log"
     fi
     args=$(args_of "$t")
     start=$(date +%s)
@@ -102,7 +108,10 @@ for t in $targets; do
         [ "$rc" -eq 0 ] || tail -n 15 "$log" | sed 's/^/      | /'
         failed=$((failed + 1))
     fi
-    [ "$t" != reproduce-quick ] || [ ! -d "$clone/results/quick" ] || cp -r "$clone/results/quick" "$tmp/results-quick"
+    r=$(results_made "$t")
+    if [ -n "$r" ] && [ -d "$clone/results/$r" ]; then
+        mkdir -p "$tmp/results" && cp -r "$clone/results/$r" "$tmp/results/$r"
+    fi
     rm -rf "$clone"
 done
 [ -z "$not_run" ] || echo "check-targets: not run here:$not_run"

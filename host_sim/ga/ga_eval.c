@@ -2,6 +2,7 @@
  * (see ga_eval.h). */
 #include "ga/ga_eval.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -69,7 +70,7 @@ ga_evaluator_t *ga_evaluator_new(const ga_config_t *cfg, uint32_t threads, bool 
     ev->jobs = calloc(ev->capacity, sizeof *ev->jobs);
     ev->agents = calloc(cfg->population, sizeof *ev->agents);
     ev->job_individual = calloc(ev->capacity, sizeof *ev->job_individual);
-    ev->pool = sim_pool_create(ev->arena, threads);
+    ev->pool = sim_pool_create(ev->arena, cfg->ir_model, threads);
     if (ev->jobs == NULL || ev->agents == NULL || ev->job_individual == NULL ||
         ev->pool == NULL) {
         snprintf(err, err_len, "out of memory or cannot start %u threads", threads);
@@ -108,6 +109,8 @@ static void make_episode(const ga_evaluator_t *ev, const gnp_genome_t *genome, u
     ep->learn = ev->learn;
     ep->steps = ev->cfg.steps;
     ep->noise_sigma = ev->cfg.sensor_noise;
+    ep->signal = ev->cfg.signal;
+    ep->score = ev->cfg.score;
     ep->seed = ga_seed_mix(ev->cfg.seed, gen, index, trial);
     if (ev->random_start) {
         /* The simulator's own pick: a seed stream apart from noise and agent. */
@@ -150,10 +153,22 @@ int ga_evaluate_population(ga_evaluator_t *ev, ga_population_t *pop, uint32_t ge
     for (k = 0; k < pop->size; k++) {
         ga_individual_t *ind = &pop->ind[k];
         if (ind->evaluated) {
+            /* The elite's next trial, from its own seed family.  (The
+             * capacity holds: an evaluated individual adds one job where a
+             * newborn adds episode.trials.) */
+            if (ev->cfg.elite_reeval && ind->origin == GA_ORIGIN_ELITE) {
+                sim_job_t *job = &ev->jobs[n];
+                memset(job, 0, sizeof *job);
+                make_episode(ev, &ind->genome, ind->eval_gen, ind->eval_index, ind->trials, &job->episode);
+                ev->job_individual[n] = k;
+                n++;
+            }
             continue;
         }
         ind->eval_gen = gen;
         ind->eval_index = k;
+        ind->trials = 0;
+        ind->fitness_sum = 0.0;
         for (t = 0; t < ev->cfg.trials; t++) {
             sim_job_t *job = &ev->jobs[n];
             memset(job, 0, sizeof *job);
@@ -176,14 +191,14 @@ int ga_evaluate_population(ga_evaluator_t *ev, ga_population_t *pop, uint32_t ge
         }
         *steps += job->result.steps;
         if (job->agent != NULL) {
-            ind->fitness = 0.0;
             ind->learned = ind->genome;
             gnp_agent_store_q(job->agent, &ind->learned);
             ind->learned.checksum = gnp_genome_checksum(&ind->learned);
         }
-        ind->fitness += job->result.fitness;
+        ind->fitness_sum += job->result.fitness;
+        ind->trials++;
         if (j + 1 == n || ev->job_individual[j + 1] != ev->job_individual[j]) {
-            ind->fitness /= (double)ev->cfg.trials;
+            ind->fitness = ind->fitness_sum / (double)ind->trials;
             ind->evaluated = 1;
         }
     }
@@ -195,7 +210,7 @@ int ga_remeasure(ga_evaluator_t *ev, const ga_individual_t *ind, double *fitness
 {
     uint32_t t;
     double sum = 0.0;
-    for (t = 0; t < ev->cfg.trials; t++) {
+    for (t = 0; t < ind->trials; t++) {
         sim_job_t job;
         memset(&job, 0, sizeof job);
         make_episode(ev, &ind->genome, ind->eval_gen, ind->eval_index, t, &job.episode);
@@ -205,6 +220,55 @@ int ga_remeasure(ga_evaluator_t *ev, const ga_individual_t *ind, double *fitness
         }
         sum += job.result.fitness;
     }
-    *fitness = sum / (double)ev->cfg.trials;
+    *fitness = ind->trials > 0 ? sum / (double)ind->trials : 0.0;
+    return 0;
+}
+
+int ga_validate(ga_evaluator_t *ev, const ga_population_t *pop, uint32_t count, uint32_t *chosen,
+                double *score, char *err, size_t err_len)
+{
+    const uint32_t n_starts = ev->arena->n_starts;
+    uint32_t *order, k, s;
+    sim_job_t *jobs;
+    double best = -INFINITY;
+    count = count < 1 ? 1 : (count > pop->size ? pop->size : count);
+    order = malloc(count * sizeof *order);
+    jobs = calloc((size_t)count * n_starts, sizeof *jobs);
+    if (order == NULL || jobs == NULL) {
+        free(order);
+        free(jobs);
+        snprintf(err, err_len, "out of memory");
+        return -1;
+    }
+    ga_population_best(pop, order, count);
+    for (k = 0; k < count; k++) {
+        for (s = 0; s < n_starts; s++) {
+            sim_episode_t *ep = &jobs[(size_t)k * n_starts + s].episode;
+            make_episode(ev, &pop->ind[order[k]].learned, GA_VALIDATION_GEN, order[k], s, ep);
+            ep->start = ev->arena->start[s].pose;
+        }
+    }
+    sim_pool_run(ev->pool, jobs, (size_t)count * n_starts);
+    *chosen = order[0];
+    for (k = 0; k < count; k++) {
+        double sum = 0.0;
+        for (s = 0; s < n_starts; s++) {
+            const sim_job_t *job = &jobs[(size_t)k * n_starts + s];
+            if (job_error(job, order[k], err, err_len) != 0) {
+                free(order);
+                free(jobs);
+                return -1;
+            }
+            sum += job->result.fitness;
+        }
+        /* Strictly better only: among equals the fitter (earlier) one stays. */
+        if (sum / n_starts > best) {
+            best = sum / n_starts;
+            *chosen = order[k];
+        }
+    }
+    *score = best;
+    free(order);
+    free(jobs);
     return 0;
 }

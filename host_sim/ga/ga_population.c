@@ -62,7 +62,7 @@ ga_stats_t ga_population_stats(const ga_population_t *pop)
 
 /* Indices of cur sorted by fitness, best first, lower index first among
  * equals (insertion sort: stable, and only the first `count` are needed). */
-static void best_indices(const ga_population_t *cur, uint32_t *order, uint32_t count)
+void ga_population_best(const ga_population_t *cur, uint32_t *order, uint32_t count)
 {
     uint32_t filled = 0, k, j;
     for (k = 0; k < cur->size; k++) {
@@ -88,6 +88,8 @@ static const gnp_genome_t *parent_genome(const ga_individual_t *ind, ga_q_inheri
 static void newborn(ga_individual_t *ind, ga_origin_t origin)
 {
     ind->fitness = 0.0;
+    ind->fitness_sum = 0.0;
+    ind->trials = 0;
     ind->evaluated = 0;
     ind->origin = origin;
     ind->eval_gen = 0;
@@ -110,7 +112,7 @@ int ga_population_next(const ga_population_t *cur, ga_population_t *next,
         fitness[k] = cur->ind[k].fitness;
     }
     if (counts->elite > 0) {
-        best_indices(cur, order, counts->elite);
+        ga_population_best(cur, order, counts->elite);
     }
     for (k = 0; k < counts->elite; k++) {
         next->ind[out] = cur->ind[order[k]];
