@@ -808,7 +808,7 @@ sizes: $(B)/host/tools/gnp_sizes $(B)/arm/libgnp.a $(B)/arm/tools/agent_size.o
 # Neither is part of make test.  check-targets: every target of make help
 # from a fresh clone of HEAD with an empty build/, at a small scale where
 # the target is long.  check-fresh-machine: the README's two commands in a
-# Debian 12 minbase chroot (root only; 8-10 minutes on 2 cores).
+# Debian 12 minbase chroot (root only; 10-15 minutes on 2 cores).
 
 check-targets:
 	@CHECK_JOBS=$(CHECK_JOBS) CHECK_LOGS=$(B)/check-targets tests/check_targets.sh

@@ -11,7 +11,7 @@
 # target's output is in $CHECK_LOGS/<target>.log.
 #
 # Not run here, and said so: check-targets (this script) and
-# check-fresh-machine (root only, 8-10 minutes; it runs this script inside
+# check-fresh-machine (root only, 10-15 minutes; it runs this script inside
 # its chroot).  make test is run like any other target: it is the one a new
 # user runs first, and it costs under a minute.
 #
@@ -54,7 +54,7 @@ results_read() { case $1 in analysis) echo quick ;; study-report) echo study-qui
 not_run_why() {
     case $1 in
     check-targets) echo "this script itself" ;;
-    check-fresh-machine) echo "root only and 8-10 minutes; it runs check-targets in its chroot" ;;
+    check-fresh-machine) echo "root only and 10-15 minutes; it runs check-targets in its chroot" ;;
     esac
 }
 

@@ -8,6 +8,7 @@ PYTHON=${PYTHON:-/usr/bin/python3}
 dir=$(mktemp -d "${TMPDIR:-/tmp}/gnp_arenas.XXXXXX")
 trap 'rm -rf "$dir"' EXIT
 fail() { echo "test_arenas: $*" >&2; exit 1; }
+tests/need_tools.sh test_arenas "$PYTHON" || exit 1
 
 "$PYTHON" analysis/plot_arenas.py host_sim/arenas/*.arena -o "$dir/arenas.png" ||
     fail "plot_arenas.py failed on host_sim/arenas"
