@@ -70,7 +70,7 @@ BEHAVIOUR_ARENA ?= host_sim/arenas/implementation.arena
 BEHAVIOUR_REPS  ?= 3
 
 # make study, study-quick, study-plan, study-report (docs/experiments.md,
-# "The study"): configs/study_$(STUDY).ini into results/$(STUDY); SHARD=I/N
+# "The study"): configs/study_$(STUDY).ini into results/study-$(STUDY); SHARD=I/N
 # runs one shard; THREADS as for make train.
 STUDY ?= paper
 SHARD ?=
@@ -775,14 +775,14 @@ behaviour: deps $(GNP)
 # study-report: remake the report from the files.
 
 study: deps $(GNP)
-	$(PYTHON) host_sim/study.py configs/study_$(STUDY).ini --results results/$(STUDY) $(STUDY_FLAGS)
+	$(PYTHON) host_sim/study.py configs/study_$(STUDY).ini --results results/study-$(STUDY) $(STUDY_FLAGS)
 # Every stage of the study's design at a small scale (configs/study_quick.ini).
 study-quick: deps $(GNP)
 	$(PYTHON) host_sim/study.py configs/study_quick.ini --results results/study-quick $(STUDY_FLAGS)
 study-plan: deps
-	$(PYTHON) host_sim/study.py configs/study_$(STUDY).ini --results results/$(STUDY) --dry-run
+	$(PYTHON) host_sim/study.py configs/study_$(STUDY).ini --results results/study-$(STUDY) --dry-run
 study-report: deps
-	$(PYTHON) analysis/study_report.py results/$(STUDY)
+	$(PYTHON) analysis/study_report.py results/study-$(STUDY)
 
 # ---- reports ------------------------------------------------------------------------------
 

@@ -42,7 +42,7 @@ args_of() {
     reproduce-quick) echo "RUNS=2 GENERATIONS=2 POPULATION=20 REPS=1 IMPL_STEPS=100 TRAIN_TRACE_STEPS=100" ;;
     analysis) echo "RESULTS=quick" ;;
     study) echo "STUDY=quick" ;;
-    study-report) echo "STUDY=study-quick" ;;
+    study-report) echo "STUDY=quick" ;;
     fuzz-io-genome) echo "FUZZ_SECONDS=5" ;;
     esac
 }
