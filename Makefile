@@ -270,12 +270,18 @@ TEST_SCRIPTS += tests/test_sim_cli.sh
 TEST_SCRIPTS += tests/test_arenas.sh
 
 # `make bench`: robot steps per second of the training workload (random
-# paper-shaped genomes, 8 noisy sensors, 1000-step episodes), one thread and
-# all cores; then instructions per robot step under callgrind, counting only
-# bench_measured_episodes() and what it calls (no start-up, no loading).
+# paper-shaped genomes, 8 noisy sensors, 1000-step episodes), one thread
+# and through the pool on 1 and on all cores (the scaling efficiency); then
+# instructions per robot step under callgrind, counting only
+# bench_measured_episodes() and what it calls (no start-up, no loading),
+# split by part (host_sim/bench_split.py: sensing, noise, motion, Box2D,
+# agent, the rest) beside the committed figures of $(BENCH_FIGURES).
 # The hand-written wall follower is measured too when its genome exists.
-BENCH_EPISODES    ?= 200
+# make bench BENCH_SAVE=1 writes the figures measured into $(BENCH_FIGURES).
+BENCH_EPISODES    ?= 1000
 BENCH_CG_EPISODES ?= 50
+BENCH_FIGURES     := docs/bench-figures.txt
+BENCH_SAVE        ?=
 WALL_FOLLOWER     := genomes/wall_follower.json
 .PHONY: bench
 bench: $(GNP)
@@ -283,14 +289,17 @@ bench: $(GNP)
 	@command -v valgrind >/dev/null || { echo "bench: valgrind is not installed (make deps)" >&2; exit 1; }
 	@mkdir -p $(B)/bench
 	@set -e; for g in random $(wildcard $(WALL_FOLLOWER)); do \
-	  if [ $$g = random ]; then opt=; what="random genomes"; else opt="--genome $$g"; what=$$g; fi; \
-	  valgrind --tool=callgrind --callgrind-out-file=$(B)/bench/callgrind.out \
+	  if [ $$g = random ]; then opt=; what="random genomes"; name=random; \
+	  else opt="--genome $$g"; what=$$g; name=$$(basename $$g .json); fi; \
+	  valgrind --tool=callgrind --callgrind-out-file=$(B)/bench/callgrind-$$name.out \
 	    --toggle-collect=bench_measured_episodes $(GNP) bench --episodes $(BENCH_CG_EPISODES) \
-	    --single-only $$opt > $(B)/bench/callgrind.txt 2> $(B)/bench/callgrind.log; \
-	  steps=$$(sed -n 's/^single thread: \([0-9]*\) robot steps.*/\1/p' $(B)/bench/callgrind.txt); \
-	  ir=$$(sed -n 's/^summary: \([0-9]*\)$$/\1/p' $(B)/bench/callgrind.out); \
-	  sed -n "s|^  steps through|  ($$what) steps through|p" $(B)/bench/callgrind.txt; \
+	    --single-only $$opt > $(B)/bench/callgrind-$$name.txt 2> $(B)/bench/callgrind-$$name.log; \
+	  steps=$$(sed -n 's/^single thread: \([0-9]*\) robot steps.*/\1/p' $(B)/bench/callgrind-$$name.txt); \
+	  ir=$$(sed -n 's/^summary: \([0-9]*\)$$/\1/p' $(B)/bench/callgrind-$$name.out); \
+	  sed -n "s|^  steps through|  ($$what) steps through|p" $(B)/bench/callgrind-$$name.txt; \
 	  echo "callgrind ($$what): $$ir instructions / $$steps robot steps = $$((ir / steps)) instructions per robot step"; \
+	  $(PYTHON) host_sim/bench_split.py $(B)/bench/callgrind-$$name.out $$steps $$name \
+	    --previous $(BENCH_FIGURES) $(if $(BENCH_SAVE),--save $(BENCH_FIGURES)); \
 	done
 
 # `make sim-plots`: the figures of docs/simulator.md, remade from the

@@ -1,7 +1,8 @@
 /* cmd_bench.c - `gnp bench`: robot steps per second of the paper's training
  * workload (one agent, 8 noisy sensors, 1000-step episodes), single
- * threaded, then the same episodes on all cores with a check that the
- * results equal the sequential ones.  `make bench` also runs it under
+ * threaded, then the same episodes through the thread pool on 1 thread and
+ * on all cores, with a check that the results equal the sequential ones and
+ * the efficiency of the scaling.  `make bench` also runs it under
  * callgrind for instructions per robot step (bench_measured_episodes() is
  * the function it counts). */
 #include <getopt.h>
@@ -26,16 +27,17 @@ static void usage(FILE *out)
             "usage: gnp bench [options]\n"
             "\n"
             "Run E episodes of the training workload and print robot steps per second,\n"
-            "single threaded and then on T threads (results must equal the sequential\n"
-            "run, or the exit status is 1).  Genomes: random genomes of the paper's\n"
-            "shape (61 nodes: 40 judgment, 20 processing), as the GA's first\n"
-            "generation, or one genome file for every episode.\n"
+            "single threaded, then through the thread pool on 1 and on T threads with\n"
+            "the scaling efficiency (results must equal the sequential run, or the exit\n"
+            "status is 1).  Genomes: random genomes of the paper's shape (61 nodes:\n"
+            "40 judgment, 20 processing), as the GA's first generation, or one genome\n"
+            "file for every episode.\n"
             "\n"
             "  -a, --arena FILE     arena (default host_sim/arenas/training.arena)\n"
             "  -g, --genome FILE    run this genome file instead of random genomes\n"
             "  -e, --episodes N     episodes (default 200)\n"
             "  -n, --steps N        steps per episode (default 1000)\n"
-            "  -t, --threads T      threads of the batch run (default 0 = all cores)\n"
+            "  -t, --threads T      threads of the second batch run (default 0 = all cores)\n"
             "  -s, --sigma S        sensor noise sigma (default 50)\n"
             "      --seed S         seed of the genomes and episodes (default 1)\n"
             "      --single-only    skip the batch run (for callgrind)\n"
@@ -119,6 +121,59 @@ static int ir_sweep(const char *path)
         return CLI_FAILED;
     }
     return CLI_OK;
+}
+
+/* The batch on 1 thread and on threads (0: all cores) through the pool, each
+ * checked against the sequential results, and the efficiency of the
+ * second: its rate over threads times the 1-thread rate.  Times are wall
+ * clock: on a shared machine they are noisy (the instruction counts of
+ * make bench are not). */
+static int bench_threads(const sim_arena_t *arena, sim_ir_model_t ir, const sim_job_t *jobs, sim_job_t *batch,
+                         size_t episodes, unsigned threads, uint64_t total_steps)
+{
+    double rate[2] = {0.0, 0.0};
+    unsigned used[2] = {1, threads};
+    int run, rc = CLI_OK;
+    for (run = 0; run < 2; run++) {
+        sim_pool_t *pool = sim_pool_create(arena, ir, used[run]);
+        double t0, t1;
+        int same = 1;
+        size_t k;
+        if (pool == NULL) {
+            fprintf(stderr, "gnp bench: cannot start the thread pool\n");
+            return CLI_FAILED;
+        }
+        used[run] = sim_pool_threads(pool);
+        if (run == 1 && used[1] == 1) {
+            sim_pool_destroy(pool);
+            break; /* one core: nothing more to measure */
+        }
+        for (k = 0; k < episodes; k++) {
+            memset(&batch[k].result, 0, sizeof batch[k].result);
+        }
+        t0 = now_s();
+        sim_pool_run(pool, batch, episodes);
+        t1 = now_s();
+        sim_pool_destroy(pool);
+        for (k = 0; k < episodes; k++) {
+            same &= batch[k].status == SIM_EPISODE_OK &&
+                    batch[k].result.reward_sum_q12 == jobs[k].result.reward_sum_q12 &&
+                    memcmp(&batch[k].result.end, &jobs[k].result.end, sizeof batch[k].result.end) == 0;
+        }
+        rate[run] = (double)total_steps / (t1 - t0);
+        printf("batch: %zu episodes on %u thread%s in %.3f s = %.0f robot-steps/s; "
+               "results identical to the sequential run: %s\n",
+               episodes, used[run], used[run] == 1 ? "" : "s", t1 - t0, rate[run], same ? "yes" : "NO");
+        if (!same) {
+            rc = CLI_FAILED;
+        }
+    }
+    if (rate[1] > 0.0) {
+        printf("scaling: %u threads give %.2fx the 1-thread rate, efficiency %.0f %% (wall clock: noisy "
+               "on a shared machine)\n",
+               used[1], rate[1] / rate[0], 100.0 * rate[1] / (rate[0] * (double)used[1]));
+    }
+    return rc;
 }
 
 static int parse_count(const char *s, unsigned long max, unsigned long *out)
@@ -287,29 +342,7 @@ int cmd_bench(int argc, char **argv)
            100.0 * (double)box2d / (double)total_steps, 100.0 * (double)contact / (double)total_steps,
            fit_sum / (double)episodes);
     if (!single_only) {
-        sim_pool_t *pool = sim_pool_create(&arena, ir, (unsigned)threads);
-        int same = 1;
-        if (pool == NULL) {
-            fprintf(stderr, "gnp bench: cannot start the thread pool\n");
-            rc = CLI_FAILED;
-            goto out;
-        }
-        t0 = now_s();
-        sim_pool_run(pool, batch, episodes);
-        t1 = now_s();
-        for (k = 0; k < episodes; k++) {
-            same &= batch[k].status == SIM_EPISODE_OK &&
-                    batch[k].result.reward_sum_q12 == jobs[k].result.reward_sum_q12 &&
-                    memcmp(&batch[k].result.end, &jobs[k].result.end, sizeof batch[k].result.end) == 0;
-        }
-        printf("batch: %lu episodes on %u threads in %.3f s = %.0f robot-steps/s; "
-               "results identical to the sequential run: %s\n",
-               episodes, sim_pool_threads(pool), t1 - t0, (double)total_steps / (t1 - t0),
-               same ? "yes" : "NO");
-        sim_pool_destroy(pool);
-        if (!same) {
-            rc = CLI_FAILED;
-        }
+        rc = bench_threads(&arena, ir, jobs, batch, episodes, (unsigned)threads, total_steps);
     }
 out:
     sim_world_destroy(w);
