@@ -223,13 +223,23 @@ HOST_CXX_SRCS += $(SIM_CXX_SRCS)
 HOST_LIBS     += -lbox2d
 SIM_TEST_OBJS := $(SIM_SRCS:%.c=$(B)/test/%.o) $(SIM_CXX_SRCS:%.cpp=$(B)/test/%.o)
 
-SIM_TESTS     := sim_ir sim_robot sim_arena sim_world sim_episode sim_determinism sim_behaviour
+SIM_TESTS     := sim_rng sim_ir sim_robot sim_arena sim_world sim_episode sim_determinism sim_behaviour
 SIM_TEST_BINS := $(SIM_TESTS:%=$(B)/test/tests/test_%)
 TEST_BINS     += $(SIM_TEST_BINS)
 $(SIM_TEST_BINS): $(B)/test/tests/test_%: $(B)/test/tests/test_%.o \
     $(B)/test/tests/gnp_test_util.o $(SIM_TEST_OBJS) $(B)/test/libgnp.a
 	$(call msg,LINK,$@)
 	$(Q)$(CXX) $(SAN) $^ -lbox2d $(CMOCKA_LIBS) -lm -pthread -o $@
+
+# The ziggurat's const tables (host_sim/sim/sim_zig_table.h, committed) and
+# the program that wrote them: make zig-table writes them again.
+$(B)/host/tools/sim_zig_gen: host_sim/sim/sim_zig_gen.c
+	@mkdir -p $(@D)
+	$(call msg,CC-host,$<)
+	$(Q)$(CC) -std=c11 $(HOST_WARN) -O2 $(HOST_FP) $< -lm -o $@
+.PHONY: zig-table
+zig-table: $(B)/host/tools/sim_zig_gen
+	$(Q)$< > host_sim/sim/sim_zig_table.h
 
 # The determinism test again at -O0 and at -O2 (the gnp program's objects):
 # all three builds must give the same golden trace hash.

@@ -9,7 +9,7 @@ one of them from outside the set, with all it calls, as callgrind recorded it
 (host_sim/sim) so that the split survives the compiler:
 
   sensing  sim_world_sense: rays, the IR table, the culling of walls
-  noise    the Gaussian deviates (sim_rng_gauss, sim_rng_gauss8)
+  noise    the Gaussian deviates (sim_rng_gauss_fill, sim_rng_gauss)
   motion   sim_world_step without Box2D: kinematics, the free-path test
   box2d    sim_b2_move: the Box2D bridge and b2World::Step
   agent    gnp_agent_step: the firmware core
@@ -27,7 +27,7 @@ import sys
 
 PARTS = [
     ("sensing", ["sim_world_sense"], []),
-    ("noise", ["sim_rng_gauss", "sim_rng_gauss8"], []),
+    ("noise", ["sim_rng_gauss", "sim_rng_gauss_fill"], []),
     ("motion", ["sim_world_step"], ["sim_b2_move"]),
     ("box2d", ["sim_b2_move"], []),
     ("agent", ["gnp_agent_step"], []),

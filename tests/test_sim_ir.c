@@ -234,6 +234,30 @@ static void test_quantise(void **state)
     assert_true(fabs((double)zeros / n - 0.504) < 0.015);
 }
 
+/* A whole reading is the 8 values quantised one by one, in sensor order,
+ * from the same stream; clean is the same without noise. */
+static void test_quantise_all(void **state)
+{
+    static const double v[GNP_SENSORS] = {0.0, 3.2, 99.5, 500.0, 1022.6, 1023.0, -7.0, 40.25};
+    sim_rng_t a, b;
+    int round, i;
+    (void)state;
+    sim_rng_seed(&a, 99);
+    sim_rng_seed(&b, 99);
+    for (round = 0; round < 2000; round++) {
+        uint16_t out[GNP_SENSORS], clean[GNP_SENSORS];
+        double sigma = round % 3 == 0 ? 0.0 : 50.0;
+        sim_ir_quantise_all(v, sigma, &a, out, round % 2 ? clean : NULL);
+        for (i = 0; i < GNP_SENSORS; i++) {
+            assert_int_equal(out[i], sim_ir_quantise(v[i], sigma, &b));
+            if (round % 2) {
+                assert_int_equal(clean[i], sim_ir_quantise(v[i], 0.0, NULL));
+            }
+        }
+        assert_memory_equal(&a, &b, sizeof a);
+    }
+}
+
 static void test_gauss_moments(void **state)
 {
     sim_rng_t rng;
@@ -262,6 +286,7 @@ int main(void)
         cmocka_unit_test(test_wall_at_angles_and_distances),
         cmocka_unit_test(test_side_sensor_reads_less_at_an_angle),
         cmocka_unit_test(test_quantise),
+        cmocka_unit_test(test_quantise_all),
         cmocka_unit_test(test_gauss_moments),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

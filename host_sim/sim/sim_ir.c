@@ -85,12 +85,9 @@ void sim_ir_rays(sim_ir_ray_t rays[SIM_IR_RAYS])
     }
 }
 
-uint16_t sim_ir_quantise(double value, double sigma, sim_rng_t *rng)
+/* Clamp to 0..1023 and round to nearest, halves up (NaN reads 0). */
+static uint16_t ir_round(double v)
 {
-    double v = value;
-    if (sigma > 0.0) {
-        v += sigma * sim_rng_gauss(rng);
-    }
     if (!(v > 0.0)) {
         return 0;
     }
@@ -98,4 +95,38 @@ uint16_t sim_ir_quantise(double value, double sigma, sim_rng_t *rng)
         return GNP_SENSOR_MAX;
     }
     return (uint16_t)(v + 0.5); /* v > 0: truncation is floor */
+}
+
+uint16_t sim_ir_quantise(double value, double sigma, sim_rng_t *rng)
+{
+    double v = value;
+    if (sigma > 0.0) {
+        v += sigma * sim_rng_gauss(rng);
+    }
+    return ir_round(v);
+}
+
+void sim_ir_quantise_all(const double value[GNP_SENSORS], double sigma, sim_rng_t *rng,
+                         uint16_t out[GNP_SENSORS], uint16_t clean[GNP_SENSORS])
+{
+    double g[GNP_SENSORS];
+    int i;
+    if (!(sigma > 0.0)) {
+        for (i = 0; i < GNP_SENSORS; i++) {
+            out[i] = ir_round(value[i]);
+        }
+        if (clean != NULL) {
+            memcpy(clean, out, GNP_SENSORS * sizeof out[0]);
+        }
+        return;
+    }
+    sim_rng_gauss_fill(rng, g, GNP_SENSORS);
+    for (i = 0; i < GNP_SENSORS; i++) {
+        out[i] = ir_round(value[i] + sigma * g[i]);
+    }
+    if (clean != NULL) {
+        for (i = 0; i < GNP_SENSORS; i++) {
+            clean[i] = ir_round(value[i]);
+        }
+    }
 }

@@ -37,6 +37,7 @@
 
 #include <stdint.h>
 
+#include "gnp/gnp_config.h"
 #include "sim/sim_rng.h"
 
 #ifndef SIM_IR_RAYS
@@ -84,5 +85,12 @@ void sim_ir_rays(sim_ir_ray_t rays[SIM_IR_RAYS]);
  * rng (which may then be NULL), so noise-free runs do not depend on it.
  */
 uint16_t sim_ir_quantise(double value, double sigma, sim_rng_t *rng);
+
+/* A whole reading: out[i] = sim_ir_quantise(value[i], sigma, rng) for
+ * i = 0 .. 7 in that order (the same draws, the 8 deviates made at once by
+ * sim_rng_gauss_fill), and clean (may be NULL) the same values quantised
+ * with sigma 0. */
+void sim_ir_quantise_all(const double value[GNP_SENSORS], double sigma, sim_rng_t *rng,
+                         uint16_t out[GNP_SENSORS], uint16_t clean[GNP_SENSORS]);
 
 #endif /* SIM_IR_H */

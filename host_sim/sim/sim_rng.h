@@ -6,8 +6,8 @@
  * Gaussian deviates by the ziggurat method (Marsaglia & Tsang 2000, with
  * Doornik's 2005 fix of using separate bits for the layer and the
  * abscissa): exact, and about 99 % of deviates cost one 64-bit draw, a
- * table lookup and a compare.  Its 128-layer table is computed once per
- * process (pthread_once) and is read-only afterwards.
+ * table lookup and a compare.  Its 128-layer tables are const data
+ * (sim_zig_table.h, made by sim_zig_gen.c), the same on every machine.
  * There is no global state: every episode owns one sim_rng_t, seeded from the
  * episode seed, so results never depend on which thread ran the episode.
  * This is host-only code; the agent's own PRNG is the core's gnp_rng_t.
@@ -15,6 +15,7 @@
 #ifndef SIM_RNG_H
 #define SIM_RNG_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 typedef struct {
@@ -40,5 +41,9 @@ double sim_rng_unit(sim_rng_t *rng);
 
 /* Standard normal deviate N(0, 1). */
 double sim_rng_gauss(sim_rng_t *rng);
+
+/* n deviates into out[0..n): the same stream as n calls of sim_rng_gauss(),
+ * at a fraction of the cost (the sensors' 8 per robot step). */
+void sim_rng_gauss_fill(sim_rng_t *rng, double *out, size_t n);
 
 #endif /* SIM_RNG_H */

@@ -444,16 +444,8 @@ void sim_world_read_ir(const sim_world_t *w, double sigma, sim_rng_t *rng, uint1
                        uint16_t clean[GNP_SENSORS])
 {
     double v[GNP_SENSORS];
-    int i;
     sim_world_sense(w, v);
-    for (i = 0; i < GNP_SENSORS; i++) {
-        out[i] = sim_ir_quantise(v[i], sigma, rng);
-    }
-    if (clean != NULL) {
-        for (i = 0; i < GNP_SENSORS; i++) {
-            clean[i] = sigma > 0.0 ? sim_ir_quantise(v[i], 0.0, NULL) : out[i];
-        }
-    }
+    sim_ir_quantise_all(v, sigma, rng, out, clean);
 }
 
 sim_world_stats_t sim_world_stats(const sim_world_t *w)
