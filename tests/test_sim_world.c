@@ -1,7 +1,8 @@
 /* test_sim_world.c - property tests of the world: whatever the wheel
  * speeds, the robot never ends inside a wall or outside the arena and its
  * centre never crosses a wall; the free path and Box2D give the same
- * trajectory; a reset forgets the past. */
+ * trajectory; a reset forgets the past; the culled sensors are the
+ * brute-force ones. */
 #include "gnp_test_util.h"
 
 #include <math.h>
@@ -9,6 +10,8 @@
 #include <string.h>
 
 #include "sim/sim_arena.h"
+#include "sim/sim_ir.h"
+#include "sim/sim_robot.h"
 #include "sim/sim_world.h"
 
 /* Box2D's time of impact stops the robot's disc within 0.125 mm of a wall
@@ -136,6 +139,106 @@ static void test_free_path_equals_box2d(void **state)
     sim_world_destroy(slow);
 }
 
+/* The sensors as the model defines them (sim_ir.h), with no culling: every
+ * ray against every wall of the arena, in the arena's order, with the
+ * arithmetic of sim_world.c.  Culling walls a sensor cannot see must not
+ * change a bit: a wall the rays cannot reach never gives a hit, and the
+ * walls that can are met in the same order. */
+static void brute_force_sense(const sim_arena_t *ar, sim_ir_model_t ir, sim_pose_t p, double value[GNP_SENSORS])
+{
+    const double back = SIM_WORLD_RAY_BACK_MM;
+    sim_ir_ray_t rays[SIM_IR_RAYS];
+    double ch = cos(p.heading), sh = sin(p.heading);
+    int i, j;
+    uint32_t k;
+    sim_ir_rays(rays);
+    for (i = 0; i < GNP_SENSORS; i++) {
+        const sim_mount_t *m = &sim_khepera_sensors[i];
+        double mx = p.x + ch * m->x - sh * m->y;
+        double my = p.y + sh * m->x + ch * m->y;
+        double v = 0.0;
+        for (j = 0; j < SIM_IR_RAYS; j++) {
+            double rdx = cos(m->angle + rays[j].angle), rdy = sin(m->angle + rays[j].angle);
+            double cosa = cos(rays[j].angle);
+            double tmax = back + sim_ir_reach_mm(ir) / cosa;
+            double dx = ch * rdx - sh * rdy;
+            double dy = sh * rdx + ch * rdy;
+            double best = tmax;
+            for (k = 0; k < ar->n_segments; k++) {
+                const sim_segment_t *s = &ar->segment[k];
+                double ex = s->bx - s->ax, ey = s->by - s->ay;
+                double wx = s->ax - mx, wy = s->ay - my;
+                double we = wx * ey - wy * ex;
+                double den = dx * ey - dy * ex;
+                double tn = we + back * den;
+                double un = wx * dy - wy * dx;
+                if (den > 0.0) {
+                    if (tn < 0.0 || tn >= best * den || un < 0.0 || un > den) {
+                        continue;
+                    }
+                } else if (den < 0.0) {
+                    if (tn > 0.0 || tn <= best * den || un > 0.0 || un < den) {
+                        continue;
+                    }
+                } else {
+                    continue;
+                }
+                best = tn / den;
+            }
+            if (best < tmax) {
+                v += rays[j].weight * sim_ir_response(ir, (best - back) * cosa);
+            }
+        }
+        value[i] = v;
+    }
+}
+
+/* sim_world_sense() is that, bit for bit, at random poses of both arenas
+ * and along trajectories that scrape walls and corners (where culling is
+ * at its edges), for both IR models. */
+static void test_sense_equals_brute_force(void **state)
+{
+    test_rng_t rng = {777};
+    uint64_t seen_walls = 0;
+    int a, ir;
+    (void)state;
+    for (a = 0; a < 2; a++) {
+        const sim_arena_t *ar = &arenas[a];
+        for (ir = 0; ir < 2; ir++) {
+            sim_world_t *w = sim_world_create(ar, (sim_ir_model_t)ir);
+            int n;
+            assert_non_null(w);
+            for (n = 0; n < 30000; n++) {
+                double got[GNP_SENSORS], want[GNP_SENSORS];
+                sim_pose_t p;
+                if (n % 3 == 0) {
+                    /* anywhere */
+                    p.x = ar->min_x + (ar->max_x - ar->min_x) * test_rng_unit(&rng);
+                    p.y = ar->min_y + (ar->max_y - ar->min_y) * test_rng_unit(&rng);
+                    p.heading = (2.0 * test_rng_unit(&rng) - 1.0) * 3.14159265358979;
+                    if (sim_world_reset(w, p) != 0) {
+                        continue;
+                    }
+                } else {
+                    /* driving on, mostly into walls */
+                    int l = test_rng_int(&rng, -10, 10);
+                    sim_world_step(w, l, n % 2 ? l : test_rng_int(&rng, -10, 10));
+                }
+                p = sim_world_pose(w);
+                sim_world_sense(w, got);
+                brute_force_sense(ar, (sim_ir_model_t)ir, p, want);
+                seen_walls += got[2] > 0.0;
+                if (memcmp(got, want, sizeof got) != 0) {
+                    fail_msg("arena %d ir %d pose (%.17g, %.17g, %.17g): culled sensing differs", a, ir,
+                             p.x, p.y, p.heading);
+                }
+            }
+            sim_world_destroy(w);
+        }
+    }
+    assert_true(seen_walls > 10000);
+}
+
 /* The same speeds from the same pose give the same poses, whatever the
  * world ran before (Box2D's state is rebuilt by reset). */
 static void test_reset_forgets_history(void **state)
@@ -177,6 +280,7 @@ int main(void)
         cmocka_unit_test(test_never_inside_a_wall),
         cmocka_unit_test(test_free_path_equals_box2d),
         cmocka_unit_test(test_reset_forgets_history),
+        cmocka_unit_test(test_sense_equals_brute_force),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }

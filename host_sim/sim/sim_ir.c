@@ -6,17 +6,7 @@
 
 #include "gnp/gnp_config.h"
 
-/* A table: value[k - 1] at distance k * step_mm for k = 1 .. n, 1023 up
- * to saturate_mm, linear from 1023 to value[0] in between, 0 beyond
- * n * step_mm.  (The arithmetic is the first model's, so khepera2 gives
- * exactly the values it gave.) */
-typedef struct {
-    double saturate_mm, step_mm;
-    int n;
-    double value[10];
-} ir_table_t;
-
-static const ir_table_t tables[] = {
+static const sim_ir_table_t tables[] = {
     [SIM_IR_KHEPERA1] = {4.0, 5.0, 10, {1000, 450, 275, 190, 150, 125, 110, 100, 50, 0}},
     [SIM_IR_KHEPERA2] = {8.0, 10.0, 10, {1000, 450, 275, 190, 150, 125, 110, 100, 90, 80}},
 };
@@ -40,33 +30,20 @@ const char *sim_ir_model_name(sim_ir_model_t model)
     return (unsigned)model < sizeof tables / sizeof tables[0] ? sim_ir_model_names[model] : "?";
 }
 
+const sim_ir_table_t *sim_ir_table(sim_ir_model_t model)
+{
+    return &tables[model];
+}
+
 double sim_ir_reach_mm(sim_ir_model_t model)
 {
-    const ir_table_t *t = &tables[model];
+    const sim_ir_table_t *t = &tables[model];
     return (double)t->n * t->step_mm;
 }
 
 double sim_ir_response(sim_ir_model_t model, double d)
 {
-    const ir_table_t *t = &tables[model];
-    double f;
-    int i;
-    if (!(d > t->saturate_mm)) { /* also NaN: treat as touching */
-        return 1023.0;
-    }
-    if (d < t->step_mm) {
-        return 1023.0 + (t->value[0] - 1023.0) * (d - t->saturate_mm) / (t->step_mm - t->saturate_mm);
-    }
-    if (d > (double)t->n * t->step_mm) {
-        return 0.0;
-    }
-    f = d / t->step_mm;
-    i = (int)f; /* 1 .. n */
-    if (i >= t->n) {
-        return t->value[t->n - 1];
-    }
-    f -= (double)i;
-    return t->value[i - 1] + (t->value[i] - t->value[i - 1]) * f;
+    return sim_ir_table_response(&tables[model], d);
 }
 
 void sim_ir_rays(sim_ir_ray_t rays[SIM_IR_RAYS])

@@ -71,6 +71,44 @@ double sim_ir_reach_mm(sim_ir_model_t model);
  * touches or is pressed into a wall), 0 beyond sim_ir_reach_mm(). */
 double sim_ir_response(sim_ir_model_t model, double distance_mm);
 
+/* A table: value[k - 1] at distance k * step_mm for k = 1 .. n, 1023 up
+ * to saturate_mm, linear from 1023 to value[0] in between, 0 beyond
+ * n * step_mm.  (The arithmetic is the first model's, so khepera2 gives
+ * exactly the values it gave.)  Public so that the rays can read it
+ * inline; sim_ir_response() is sim_ir_table_response(sim_ir_table(m), d). */
+typedef struct {
+    double saturate_mm, step_mm;
+    int n;
+    double value[10];
+} sim_ir_table_t;
+
+const sim_ir_table_t *sim_ir_table(sim_ir_model_t model);
+
+static inline double sim_ir_table_response(const sim_ir_table_t *t, double d)
+{
+    double f;
+    int i;
+    if (!(d > t->saturate_mm)) { /* also NaN: treat as touching */
+        return 1023.0;
+    }
+    if (d < t->step_mm) {
+        return 1023.0 + (t->value[0] - 1023.0) * (d - t->saturate_mm) / (t->step_mm - t->saturate_mm);
+    }
+    if (d > (double)t->n * t->step_mm) {
+        return 0.0;
+    }
+    /* Divisions, not multiplications by the reciprocal: those round
+     * differently, and the values must stay the ones every result was
+     * made with. */
+    f = d / t->step_mm;
+    i = (int)f; /* 1 .. n */
+    if (i >= t->n) {
+        return t->value[t->n - 1];
+    }
+    f -= (double)i;
+    return t->value[i - 1] + (t->value[i] - t->value[i - 1]) * f;
+}
+
 /* The rays of one sensor: angle off the axis (rad) and weight (sum 1). */
 typedef struct {
     double angle;

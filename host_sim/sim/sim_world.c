@@ -9,10 +9,6 @@
 #include "sim/sim_box2d.h"
 #include "sim/sim_ir.h"
 
-/* Rays start this far behind the sensor, inside the body, so that a sensor
- * at or just past a wall (s2 and s3 sit 0.5 mm outside the 27.5 mm body)
- * still sees that wall at distance <= 0 (1023). */
-#define RAY_BACK_MM 10.0
 /* Box2D's disc is larger than the robot by a skin of 3 linear slops
  * (0.5 mm each at the bridge's scale), because of how Box2D 2.4.1 stops
  * things: its time of impact lets shapes overlap by 3 slops before the
@@ -26,11 +22,27 @@
  * per step; an excess below this moves the disc by less than
  * SIM_WORLD_FREE_TOL_MM, so the free path may skip it. */
 #define BOX2D_PUSH_IGNORED_MM 0.01
+/* A cell lists the segments this much farther than any of its points
+ * needs, so that rounding in finding a point's cell never drops one. */
+#define GRID_MARGIN_MM 1.0
 /* An approach shorter than this changes nothing Box2D would report. */
 #define APPROACH_IGNORED_MM 1.0e-4
 
+/* Out of line, so that make bench can count what the function owns. */
+#if defined(__GNUC__)
+#define SIM_NOINLINE __attribute__((noinline))
+#else
+#define SIM_NOINLINE
+#endif
+
+/* A wall segment: start a, direction e = b - a, and its line's frame for
+ * the cheap bounds: unit direction t = (tx, ty) and normal n = (ty, -tx),
+ * so that a point p lies h = n . p - c off the line (signed) and
+ * a = t . p - t0 along it (0 at a, len at b).  A point within r of the
+ * segment has |h| <= r and -r <= a <= len + r. */
 typedef struct {
-    double ax, ay, ex, ey; /* start and direction (b - a) */
+    double ax, ay, ex, ey;
+    double tx, ty, c, t0, len;
 } seg_t;
 
 /* A segment as one sensor sees it: a - m (m the sensor's mount), its
@@ -39,8 +51,21 @@ typedef struct {
     double wx, wy, ex, ey, we;
 } seen_t;
 
+/* A near segment at the current pose: the robot's centre lies h from its
+ * line and at a along it. */
 typedef struct {
-    double dx, dy;   /* unit direction in the robot frame; origin RAY_BACK_MM behind the mount */
+    const seg_t *s;
+    double h, a;
+} near_t;
+
+/* A sensor's fan of rays (every point any of its rays can hit) lies in
+ * this circle of the robot frame. */
+typedef struct {
+    double x, y, r;
+} fan_t;
+
+typedef struct {
+    double dx, dy;   /* unit direction in the robot frame; origin SIM_WORLD_RAY_BACK_MM behind the mount */
     double cosa;     /* cos of the angle off the sensor axis */
     double weight;
     double tmax;     /* beyond this the ray reads 0 */
@@ -49,6 +74,7 @@ typedef struct {
 struct sim_world {
     const sim_arena_t *arena;
     sim_ir_model_t ir;
+    const sim_ir_table_t *table; /* ir's response table */
     sim_b2_t *b2;
     uint32_t n_seg;
     seg_t *seg;
@@ -59,12 +85,17 @@ struct sim_world {
     uint16_t *items;
     uint16_t *all; /* every segment: for a point off the grid */
     ray_t ray[GNP_SENSORS][SIM_IR_RAYS];
-    double mount[GNP_SENSORS][4]; /* x, y, axis cos, axis sin in the robot frame */
-    double fan_reach;             /* farthest a ray reads from its sensor's mount */
+    double mount[GNP_SENSORS][2]; /* x, y in the robot frame */
+    fan_t fan[GNP_SENSORS];
     double sense_reach;           /* farthest a ray reads from the robot's centre */
     sim_motion_t motion[2 * GNP_SPEED_MAX + 1][2 * GNP_SPEED_MAX + 1];
     sim_pose_t pose;
     double ch, sh; /* cos and sin of pose.heading */
+    /* The grid cell's segments at the pose, and where the pose is from
+     * each (locate()): shared by the sensors at this pose and the next
+     * step's free-path test, which starts from it. */
+    uint32_t n_near;
+    near_t near[SIM_ARENA_MAX_SEGMENTS];
     sim_world_stats_t stats;
     bool force_box2d;
 };
@@ -105,6 +136,20 @@ static double swept_distance(const seg_t *s, double px, double py, double qx, do
     return d;
 }
 
+static void seg_frame(seg_t *s)
+{
+    s->len = hypot(s->ex, s->ey);
+    if (s->len > 0.0) {
+        s->tx = s->ex / s->len;
+        s->ty = s->ey / s->len;
+    } else { /* a point: any frame bounds it */
+        s->tx = 1.0;
+        s->ty = 0.0;
+    }
+    s->c = s->ty * s->ax - s->tx * s->ay; /* n . a */
+    s->t0 = s->tx * s->ax + s->ty * s->ay;
+}
+
 static int build_grid(sim_world_t *w, double reach)
 {
     const sim_arena_t *a = w->arena;
@@ -126,7 +171,7 @@ static int build_grid(sim_world_t *w, double reach)
         double cy = w->gy0 + ((double)(c / (size_t)w->gw) + 0.5) * SIM_WORLD_CELL_MM;
         w->cell_first[c] = (uint32_t)total;
         for (k = 0; k < w->n_seg; k++) {
-            total += seg_point_distance(&w->seg[k], cx, cy) <= reach + half_diag;
+            total += seg_point_distance(&w->seg[k], cx, cy) <= reach + half_diag + GRID_MARGIN_MM;
         }
     }
     w->cell_first[n_cells] = (uint32_t)total;
@@ -139,7 +184,7 @@ static int build_grid(sim_world_t *w, double reach)
         double cx = w->gx0 + ((double)(c % (size_t)w->gw) + 0.5) * SIM_WORLD_CELL_MM;
         double cy = w->gy0 + ((double)(c / (size_t)w->gw) + 0.5) * SIM_WORLD_CELL_MM;
         for (k = 0; k < w->n_seg; k++) {
-            if (seg_point_distance(&w->seg[k], cx, cy) <= reach + half_diag) {
+            if (seg_point_distance(&w->seg[k], cx, cy) <= reach + half_diag + GRID_MARGIN_MM) {
                 w->items[total++] = (uint16_t)k;
             }
         }
@@ -147,11 +192,15 @@ static int build_grid(sim_world_t *w, double reach)
     return 0;
 }
 
-/* The segments near (x, y): *n of them. */
+/* The segments near (x, y): *n of them, in increasing order (so every
+ * cell's list and the whole list give the walls in the same order). */
 static const uint16_t *near_segments(const sim_world_t *w, double x, double y, uint32_t *n)
 {
-    double fx = floor((x - w->gx0) / SIM_WORLD_CELL_MM);
-    double fy = floor((y - w->gy0) / SIM_WORLD_CELL_MM);
+    /* Cell (x - x0) / 25 mm by a multiply: a point within rounding of a
+     * cell's edge may be given the next cell, whose list has the margin of
+     * build_grid() to spare. */
+    double fx = (x - w->gx0) * (1.0 / SIM_WORLD_CELL_MM);
+    double fy = (y - w->gy0) * (1.0 / SIM_WORLD_CELL_MM);
     if (fx >= 0.0 && fy >= 0.0 && fx < (double)w->gw && fy < (double)w->gh) {
         size_t c = (size_t)fy * (size_t)w->gw + (size_t)fx;
         *n = w->cell_first[c + 1] - w->cell_first[c];
@@ -161,19 +210,42 @@ static const uint16_t *near_segments(const sim_world_t *w, double x, double y, u
     return w->all;
 }
 
+/* The near segments of the current pose, with where the centre is from
+ * each: once per pose, for its sensors and the next step. */
+static void locate(sim_world_t *w)
+{
+    double x = w->pose.x, y = w->pose.y;
+    uint32_t n, k;
+    const uint16_t *idx = near_segments(w, x, y, &n);
+    for (k = 0; k < n; k++) {
+        const seg_t *s = &w->seg[idx[k]];
+        near_t *e = &w->near[k];
+        e->s = s;
+        e->h = s->ty * x - s->tx * y - s->c;
+        e->a = s->tx * x + s->ty * y - s->t0;
+    }
+    w->n_near = n;
+}
+
+/* Whether the point at h, a of s's line frame can be within r of s. */
+static bool may_be_within(const seg_t *s, double h, double a, double r)
+{
+    return fabs(h) <= r && a >= -r && a <= s->len + r;
+}
+
 static void build_rays(sim_world_t *w, double *reach)
 {
     sim_ir_ray_t rays[SIM_IR_RAYS];
     int i, j;
     sim_ir_rays(rays);
     *reach = BOX2D_RADIUS_MM + SIM_STEP_MAX_MM + SIM_WORLD_CLEARANCE_MM;
-    w->fan_reach = 0.0;
     for (i = 0; i < GNP_SENSORS; i++) {
         const sim_mount_t *m = &sim_khepera_sensors[i];
+        double px[2 * SIM_IR_RAYS], py[2 * SIM_IR_RAYS];
+        double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300, r2 = 0.0;
+        fan_t *fan = &w->fan[i];
         w->mount[i][0] = m->x;
         w->mount[i][1] = m->y;
-        w->mount[i][2] = cos(m->angle);
-        w->mount[i][3] = sin(m->angle);
         for (j = 0; j < SIM_IR_RAYS; j++) {
             ray_t *r = &w->ray[i][j];
             double a = m->angle + rays[j].angle;
@@ -181,13 +253,31 @@ static void build_rays(sim_world_t *w, double *reach)
             r->dy = sin(a);
             r->cosa = cos(rays[j].angle);
             r->weight = rays[j].weight;
-            r->tmax = RAY_BACK_MM + sim_ir_reach_mm(w->ir) / r->cosa;
-            w->fan_reach = fmax(w->fan_reach, r->tmax - RAY_BACK_MM);
-            w->sense_reach = fmax(w->sense_reach, hypot(m->x, m->y) + r->tmax - RAY_BACK_MM);
+            r->tmax = SIM_WORLD_RAY_BACK_MM + sim_ir_reach_mm(w->ir) / r->cosa;
+            w->sense_reach = fmax(w->sense_reach, hypot(m->x, m->y) + r->tmax - SIM_WORLD_RAY_BACK_MM);
+            /* The ray runs from m - b d to m + (tmax - b) d. */
+            px[2 * j] = m->x - SIM_WORLD_RAY_BACK_MM * r->dx;
+            py[2 * j] = m->y - SIM_WORLD_RAY_BACK_MM * r->dy;
+            px[2 * j + 1] = m->x + (r->tmax - SIM_WORLD_RAY_BACK_MM) * r->dx;
+            py[2 * j + 1] = m->y + (r->tmax - SIM_WORLD_RAY_BACK_MM) * r->dy;
         }
+        /* A circle about the rays' ends holds their convex hull, so every
+         * point of every ray (1 mm margin for rounding). */
+        for (j = 0; j < 2 * SIM_IR_RAYS; j++) {
+            x0 = fmin(x0, px[j]);
+            x1 = fmax(x1, px[j]);
+            y0 = fmin(y0, py[j]);
+            y1 = fmax(y1, py[j]);
+        }
+        fan->x = 0.5 * (x0 + x1);
+        fan->y = 0.5 * (y0 + y1);
+        for (j = 0; j < 2 * SIM_IR_RAYS; j++) {
+            r2 = fmax(r2, (px[j] - fan->x) * (px[j] - fan->x) + (py[j] - fan->y) * (py[j] - fan->y));
+        }
+        fan->r = sqrt(r2) + 1.0;
     }
-    /* A ray reads at most fan_reach from its mount, so nothing farther
-     * than |mount| + fan_reach from the centre (1 mm margin for rounding). */
+    /* A ray reads at most tmax - b from its mount, so nothing farther
+     * than |mount| + that from the centre (1 mm margin for rounding). */
     w->sense_reach += 1.0;
     *reach = fmax(*reach, w->sense_reach);
 }
@@ -203,6 +293,7 @@ sim_world_t *sim_world_create(const sim_arena_t *arena, sim_ir_model_t ir)
     }
     w->arena = arena;
     w->ir = ir;
+    w->table = sim_ir_table(ir);
     w->n_seg = arena->n_segments;
     w->seg = calloc(w->n_seg + 1u, sizeof *w->seg);
     w->all = calloc(w->n_seg + 1u, sizeof *w->all);
@@ -216,6 +307,7 @@ sim_world_t *sim_world_create(const sim_arena_t *arena, sim_ir_model_t ir)
         w->seg[k].ay = s->ay;
         w->seg[k].ex = s->bx - s->ax;
         w->seg[k].ey = s->by - s->ay;
+        seg_frame(&w->seg[k]);
         w->all[k] = (uint16_t)k;
     }
     build_rays(w, &reach);
@@ -273,6 +365,7 @@ int sim_world_reset(sim_world_t *w, sim_pose_t pose)
     w->pose.heading = sim_wrap_angle(pose.heading);
     w->ch = cos(w->pose.heading);
     w->sh = sin(w->pose.heading);
+    locate(w);
     memset(&w->stats, 0, sizeof w->stats);
     return 0;
 }
@@ -293,13 +386,19 @@ sim_pose_t sim_world_pose(const sim_world_t *w)
 static int needs_box2d(const sim_world_t *w, double px, double py, double qx, double qy, double len)
 {
     const double touch = BOX2D_RADIUS_MM + SIM_WORLD_CLEARANCE_MM;
-    uint32_t n, k;
+    uint32_t k;
     int need = 0;
-    const uint16_t *near = near_segments(w, px, py, &n);
-    for (k = 0; k < n; k++) {
-        const seg_t *s = &w->seg[near[k]];
-        double d0 = seg_point_distance(s, px, py);
-        double dmin;
+    /* p is the pose that locate() saw: its near list and line frames. */
+    for (k = 0; k < w->n_near; k++) {
+        const near_t *e = &w->near[k];
+        const seg_t *s = e->s;
+        double d0, dmin;
+        /* The line frame's bound first (1 um over: its rounding), then the
+         * exact distance, which decides. */
+        if (!may_be_within(s, e->h, e->a, touch + len + 1e-3)) {
+            continue;
+        }
+        d0 = seg_point_distance(s, px, py);
         if (d0 > touch + len) {
             continue;
         }
@@ -349,94 +448,115 @@ bool sim_world_step(sim_world_t *w, int left, int right)
         w->ch = cos(w->pose.heading);
         w->sh = sin(w->pose.heading);
     }
+    locate(w);
     return contact;
 }
 
-void sim_world_sense(const sim_world_t *w, double value[GNP_SENSORS])
+/* A segment within sensing range of the pose, with the robot frame's view
+ * of its line: the centre is h off it and at a along it, and the line's
+ * direction in the robot frame is (ux, uy), so that a point q of the robot
+ * frame is h + uy qx - ux qy off the line and at a + ux qx + uy qy along. */
+typedef struct {
+    const seg_t *s;
+    double h, a, ux, uy;
+} vis_t;
+
+/* The rays of sensor i against the segments it may see, sel[0..n_sel) in
+ * the arena's order: the nearest hit of each ray within its reach, the
+ * table at that distance along the axis, weighted. */
+static double sensor_value(const sim_world_t *w, int i, const vis_t *const *sel, uint32_t n_sel)
 {
+    const sim_ir_table_t *table = w->table;
     double x = w->pose.x, y = w->pose.y, ch = w->ch, sh = w->sh;
-    const double fan = w->fan_reach + 1.0;
-    uint32_t n, k;
-    const uint16_t *near = near_segments(w, x, y, &n);
-    const seg_t *vis[SIM_ARENA_MAX_SEGMENTS];
-    uint32_t n_vis = 0;
-    int i, j;
-    /* The grid's lists hold for any heading and any point of a cell; keep
-     * the segments really within sensing range of this pose. */
-    for (k = 0; k < n; k++) {
-        const seg_t *s = &w->seg[near[k]];
-        if (seg_point_distance(s, x, y) <= w->sense_reach) {
-            vis[n_vis++] = s;
-        }
+    const double *mt = w->mount[i];
+    double mx = x + ch * mt[0] - sh * mt[1];
+    double my = y + sh * mt[0] + ch * mt[1];
+    seen_t seen[SIM_ARENA_MAX_SEGMENTS];
+    double v = 0.0;
+    uint32_t k;
+    int j;
+    for (k = 0; k < n_sel; k++) {
+        const seg_t *s = sel[k]->s;
+        seen_t *e = &seen[k];
+        e->wx = s->ax - mx;
+        e->wy = s->ay - my;
+        e->ex = s->ex;
+        e->ey = s->ey;
+        e->we = e->wx * s->ey - e->wy * s->ex;
     }
-    for (i = 0; i < GNP_SENSORS && n_vis > 0; i++) {
-        const double *mt = w->mount[i];
-        double mx = x + ch * mt[0] - sh * mt[1];
-        double my = y + sh * mt[0] + ch * mt[1];
-        double axx = ch * mt[2] - sh * mt[3];
-        double axy = sh * mt[2] + ch * mt[3];
-        seen_t sel[SIM_ARENA_MAX_SEGMENTS];
-        uint32_t n_sel = 0;
-        double v = 0.0;
-        /* The segments this sensor can see: not wholly behind its rays'
-         * origins (RAY_BACK_MM behind the mount) and within the fan's reach
-         * of the mount.  Usually none or one. */
-        for (k = 0; k < n_vis; k++) {
-            const seg_t *s = vis[k];
-            double da = (s->ax - mx) * axx + (s->ay - my) * axy;
-            double db = da + s->ex * axx + s->ey * axy;
-            seen_t *e;
-            if ((da < -RAY_BACK_MM && db < -RAY_BACK_MM) || seg_point_distance(s, mx, my) > fan) {
-                continue;
-            }
-            e = &sel[n_sel++];
-            e->wx = s->ax - mx;
-            e->wy = s->ay - my;
-            e->ex = s->ex;
-            e->ey = s->ey;
-            e->we = e->wx * s->ey - e->wy * s->ex;
-        }
-        if (n_sel == 0) {
-            value[i] = 0.0;
-            continue;
-        }
-        for (j = 0; j < SIM_IR_RAYS; j++) {
-            const ray_t *ray = &w->ray[i][j];
-            double dx = ch * ray->dx - sh * ray->dy;
-            double dy = sh * ray->dx + ch * ray->dy;
-            double best = ray->tmax;
-            for (k = 0; k < n_sel; k++) {
-                const seen_t *e = &sel[k];
-                /* The ray o + t d, o = m - b d (b = RAY_BACK_MM), meets the
-                 * segment a + u e where t = (w x e) / (d x e) and
-                 * u = (w x d) / (d x e), w = a - o = (a - m) + b d, so
-                 * w x e = (a - m) x e + b (d x e) and w x d = (a - m) x d.
-                 * A hit needs 0 <= t < best and 0 <= u <= 1, tested on the
-                 * numerators so that only a hit divides. */
-                double den = dx * e->ey - dy * e->ex;
-                double tn = e->we + RAY_BACK_MM * den;
-                double un = e->wx * dy - e->wy * dx;
-                if (den > 0.0) {
-                    if (tn < 0.0 || tn >= best * den || un < 0.0 || un > den) {
-                        continue;
-                    }
-                } else if (den < 0.0) {
-                    if (tn > 0.0 || tn <= best * den || un > 0.0 || un < den) {
-                        continue;
-                    }
-                } else {
+    for (j = 0; j < SIM_IR_RAYS; j++) {
+        const ray_t *ray = &w->ray[i][j];
+        double dx = ch * ray->dx - sh * ray->dy;
+        double dy = sh * ray->dx + ch * ray->dy;
+        double best = ray->tmax;
+        for (k = 0; k < n_sel; k++) {
+            const seen_t *e = &seen[k];
+            /* The ray o + t d, o = m - b d (b = SIM_WORLD_RAY_BACK_MM), meets the
+             * segment a + u e where t = (w x e) / (d x e) and
+             * u = (w x d) / (d x e), w = a - o = (a - m) + b d, so
+             * w x e = (a - m) x e + b (d x e) and w x d = (a - m) x d.
+             * A hit needs 0 <= t < best and 0 <= u <= 1, tested on the
+             * numerators so that only a hit divides. */
+            double den = dx * e->ey - dy * e->ex;
+            double tn = e->we + SIM_WORLD_RAY_BACK_MM * den;
+            double un = e->wx * dy - e->wy * dx;
+            if (den > 0.0) {
+                if (tn < 0.0 || tn >= best * den || un < 0.0 || un > den) {
                     continue;
                 }
-                best = tn / den;
+            } else if (den < 0.0) {
+                if (tn > 0.0 || tn <= best * den || un > 0.0 || un < den) {
+                    continue;
+                }
+            } else {
+                continue;
             }
-            if (best < ray->tmax) {
-                v += ray->weight * sim_ir_response(w->ir, (best - RAY_BACK_MM) * ray->cosa);
-            }
+            best = tn / den;
         }
-        value[i] = v;
+        if (best < ray->tmax) {
+            v += ray->weight * sim_ir_table_response(table, (best - SIM_WORLD_RAY_BACK_MM) * ray->cosa);
+        }
+    }
+    return v;
+}
+
+SIM_NOINLINE void sim_world_sense(const sim_world_t *w, double value[GNP_SENSORS])
+{
+    const double ch = w->ch, sh = w->sh, reach = w->sense_reach;
+    vis_t vis[SIM_ARENA_MAX_SEGMENTS];
+    uint32_t n_vis = 0, k;
+    int i;
+    /* The grid's lists hold for any heading and any point of a cell; keep
+     * the segments that may be within sensing range of this pose. */
+    for (k = 0; k < w->n_near; k++) {
+        const near_t *e = &w->near[k];
+        if (may_be_within(e->s, e->h, e->a, reach)) {
+            vis_t *v = &vis[n_vis++];
+            v->s = e->s;
+            v->h = e->h;
+            v->a = e->a;
+            v->ux = ch * e->s->tx + sh * e->s->ty;
+            v->uy = ch * e->s->ty - sh * e->s->tx;
+        }
+    }
+    for (i = 0; i < GNP_SENSORS && n_vis == 0; i++) {
+        value[i] = 0.0; /* open space: nothing to cast against */
     }
     for (; i < GNP_SENSORS; i++) {
-        value[i] = 0.0;
+        const fan_t *f = &w->fan[i];
+        const vis_t *sel[SIM_ARENA_MAX_SEGMENTS];
+        uint32_t n_sel = 0;
+        /* The segments this sensor's fan may reach (usually none or one):
+         * the others cannot give a hit, so the rays' result is the same. */
+        for (k = 0; k < n_vis; k++) {
+            const vis_t *v = &vis[k];
+            double h = v->h + v->uy * f->x - v->ux * f->y;
+            double a = v->a + v->ux * f->x + v->uy * f->y;
+            if (may_be_within(v->s, h, a, f->r)) {
+                sel[n_sel++] = v;
+            }
+        }
+        value[i] = n_sel > 0 ? sensor_value(w, i, sel, n_sel) : 0.0;
     }
 }
 

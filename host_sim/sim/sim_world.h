@@ -43,6 +43,10 @@
  * disc, 1.5 mm larger than the robot, see sim_world.c) goes through Box2D. */
 #define SIM_WORLD_CLEARANCE_MM 0.5
 #define SIM_WORLD_FREE_TOL_MM 5.0e-3
+/* A sensor's rays start this far behind it, inside the body, so that a
+ * sensor at or just past a wall (s2 and s3 sit 0.5 mm outside the 27.5 mm
+ * body) still sees that wall at distance <= 0 (1023). */
+#define SIM_WORLD_RAY_BACK_MM 10.0
 
 typedef struct sim_world sim_world_t;
 
