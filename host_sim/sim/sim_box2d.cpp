@@ -9,6 +9,28 @@
 
 #include <box2d/box2d.h>
 
+// Box2D's profiler clock, replaced.  b2World::Step times its phases for
+// b2World::GetProfile() with about 20 b2Timer calls a step, each a
+// gettimeofday(): some 500 instructions of the 6,600 a step of ours costs,
+// and Debian's build cannot turn the profiler off.  Nothing here reads the
+// profile, and no result depends on it.  These definitions take the place
+// of the library's own: the executable's symbols come first when the
+// dynamic linker binds libbox2d's calls, which go through its PLT.  Were
+// the library linked statically, the link would fail (two definitions);
+// were it built with -Bsymbolic, its own clock would run, as before.
+b2Timer::b2Timer()
+{
+}
+
+void b2Timer::Reset()
+{
+}
+
+float b2Timer::GetMilliseconds() const
+{
+    return 0.0f;
+}
+
 namespace {
 
 const double kMmPerUnit = 100.0;
