@@ -99,8 +99,10 @@ static void test_never_inside_a_wall(void **state)
     assert_true(worst < SIM_ROBOT_RADIUS_MM + 1.01);
 }
 
-/* Forcing every step through Box2D gives the same trajectory, bit for bit:
- * the free path is an optimisation, not a different model. */
+/* Forcing every step through Box2D gives the same trajectory, bit for bit,
+ * in these episodes: the free path is an optimisation, not a different
+ * model.  (Not in every step of every episode: by corners Box2D's result
+ * depends on which earlier steps it ran, docs/simulator.md.) */
 static void test_free_path_equals_box2d(void **state)
 {
     test_rng_t rng = {99};

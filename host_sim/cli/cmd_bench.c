@@ -56,6 +56,15 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* CPU time of this thread: on a shared machine, less noisy than the wall
+ * clock (it does not count time spent waiting for a core). */
+static double cpu_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 /* The measured loop (callgrind counts this function and its callees). */
 __attribute__((noinline)) void bench_measured_episodes(sim_world_t *w, sim_job_t *jobs, size_t n);
 __attribute__((noinline)) void bench_measured_episodes(sim_world_t *w, sim_job_t *jobs, size_t n)
@@ -210,7 +219,7 @@ int cmd_bench(int argc, char **argv)
     ga_rng_t rng;
     size_t k, n_genomes;
     uint64_t total_steps = 0, box2d = 0, contact = 0;
-    double t0, t1, fit_sum = 0.0;
+    double t0, t1, c0, c1, fit_sum = 0.0;
 
     optind = 1;
     opterr = 0;
@@ -323,7 +332,9 @@ int cmd_bench(int argc, char **argv)
            arena.name, arena_path, genome_path != NULL ? genome_path : "random paper-shaped genomes",
            episodes, steps, sigma, sim_ir_model_name(ir));
     t0 = now_s();
+    c0 = cpu_s();
     bench_measured_episodes(w, jobs, episodes);
+    c1 = cpu_s();
     t1 = now_s();
     for (k = 0; k < episodes; k++) {
         if (jobs[k].status != SIM_EPISODE_OK) {
@@ -336,8 +347,9 @@ int cmd_bench(int argc, char **argv)
         contact += jobs[k].result.contact_steps;
         fit_sum += jobs[k].result.fitness;
     }
-    printf("single thread: %llu robot steps in %.3f s = %.0f robot-steps/s\n",
-           (unsigned long long)total_steps, t1 - t0, (double)total_steps / (t1 - t0));
+    printf("single thread: %llu robot steps in %.3f s = %.0f robot-steps/s (CPU %.3f s: %.0f per CPU second)\n",
+           (unsigned long long)total_steps, t1 - t0, (double)total_steps / (t1 - t0), c1 - c0,
+           (double)total_steps / (c1 - c0));
     printf("  steps through Box2D %.1f %%, steps where a wall changed the motion %.1f %%, mean fitness %.4f\n",
            100.0 * (double)box2d / (double)total_steps, 100.0 * (double)contact / (double)total_steps,
            fit_sum / (double)episodes);

@@ -21,8 +21,9 @@
  *     continuous collision is on, so nothing tunnels) and decides where the
  *     walls let it end.  When Box2D's end point equals the free end point to
  *     within SIM_WORLD_FREE_TOL_MM (float rounding and negligible pushes), the
- *     free one is kept,
- *     so the trajectory does not depend on which path ran;
+ *     free one is kept, so the trajectory depends on which path ran only in
+ *     rare steps by corners, where Box2D's result depends on its own history
+ *     (docs/simulator.md, "Only when needed");
  *   - sensors: rays cast against the near segments directly (IR light is not
  *     a collision; Box2D's ray cast costs about 930 instructions a ray).
  */
