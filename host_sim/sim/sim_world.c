@@ -58,12 +58,6 @@ typedef struct {
     double h, a;
 } near_t;
 
-/* A sensor's fan of rays (every point any of its rays can hit) lies in
- * this circle of the robot frame. */
-typedef struct {
-    double x, y, r;
-} fan_t;
-
 typedef struct {
     double dx, dy;   /* unit direction in the robot frame; origin SIM_WORLD_RAY_BACK_MM behind the mount */
     double cosa;     /* cos of the angle off the sensor axis */
@@ -86,7 +80,10 @@ struct sim_world {
     uint16_t *all; /* every segment: for a point off the grid */
     ray_t ray[GNP_SENSORS][SIM_IR_RAYS];
     double mount[GNP_SENSORS][2]; /* x, y in the robot frame */
-    fan_t fan[GNP_SENSORS];
+    /* Sensor i's fan of rays (every point any of its rays can hit) lies
+     * in the circle of radius fan_r[i] about (fan_x[i], fan_y[i]) of the
+     * robot frame. */
+    double fan_x[GNP_SENSORS], fan_y[GNP_SENSORS], fan_r[GNP_SENSORS];
     double sense_reach;           /* farthest a ray reads from the robot's centre */
     sim_motion_t motion[2 * GNP_SPEED_MAX + 1][2 * GNP_SPEED_MAX + 1];
     sim_pose_t pose;
@@ -243,7 +240,6 @@ static void build_rays(sim_world_t *w, double *reach)
         const sim_mount_t *m = &sim_khepera_sensors[i];
         double px[2 * SIM_IR_RAYS], py[2 * SIM_IR_RAYS];
         double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300, r2 = 0.0;
-        fan_t *fan = &w->fan[i];
         w->mount[i][0] = m->x;
         w->mount[i][1] = m->y;
         for (j = 0; j < SIM_IR_RAYS; j++) {
@@ -269,12 +265,13 @@ static void build_rays(sim_world_t *w, double *reach)
             y0 = fmin(y0, py[j]);
             y1 = fmax(y1, py[j]);
         }
-        fan->x = 0.5 * (x0 + x1);
-        fan->y = 0.5 * (y0 + y1);
+        w->fan_x[i] = 0.5 * (x0 + x1);
+        w->fan_y[i] = 0.5 * (y0 + y1);
         for (j = 0; j < 2 * SIM_IR_RAYS; j++) {
-            r2 = fmax(r2, (px[j] - fan->x) * (px[j] - fan->x) + (py[j] - fan->y) * (py[j] - fan->y));
+            double ex = px[j] - w->fan_x[i], ey = py[j] - w->fan_y[i];
+            r2 = fmax(r2, ex * ex + ey * ey);
         }
-        fan->r = sqrt(r2) + 1.0;
+        w->fan_r[i] = sqrt(r2) + 1.0;
     }
     /* A ray reads at most tmax - b from its mount, so nothing farther
      * than |mount| + that from the centre (1 mm margin for rounding). */
@@ -464,7 +461,36 @@ typedef struct {
 /* The rays of sensor i against the segments it may see, sel[0..n_sel) in
  * the arena's order: the nearest hit of each ray within its reach, the
  * table at that distance along the axis, weighted. */
-static double sensor_value(const sim_world_t *w, int i, const vis_t *const *sel, uint32_t n_sel)
+/* The ray o + t d, o = m - b d (b = SIM_WORLD_RAY_BACK_MM), against the
+ * segment e: best, or where the ray meets e if that is nearer.  The ray
+ * meets the segment a + u e where t = (w x e) / (d x e) and
+ * u = (w x d) / (d x e), w = a - o = (a - m) + b d, so
+ * w x e = (a - m) x e + b (d x e) and w x d = (a - m) x d.  A hit needs
+ * 0 <= t < best and 0 <= u <= 1, tested on the numerators so that only a
+ * hit divides. */
+static inline double ray_meets(const seen_t *e, double dx, double dy, double best)
+{
+    double den = dx * e->ey - dy * e->ex;
+    double tn = e->we + SIM_WORLD_RAY_BACK_MM * den;
+    double un = e->wx * dy - e->wy * dx;
+    if (den > 0.0) {
+        if (tn < 0.0 || tn >= best * den || un < 0.0 || un > den) {
+            return best;
+        }
+    } else if (den < 0.0) {
+        if (tn > 0.0 || tn <= best * den || un > 0.0 || un < den) {
+            return best;
+        }
+    } else {
+        return best;
+    }
+    return tn / den;
+}
+
+/* The rays of sensor i against the segments it may see, vis[sel[k]] for
+ * k < n_sel in the arena's order: the nearest hit of each ray within its
+ * reach, the table at that distance along the axis, weighted. */
+static double sensor_value(const sim_world_t *w, int i, const vis_t *vis, const uint16_t *sel, uint32_t n_sel)
 {
     const sim_ir_table_t *table = w->table;
     double x = w->pose.x, y = w->pose.y, ch = w->ch, sh = w->sh;
@@ -476,7 +502,7 @@ static double sensor_value(const sim_world_t *w, int i, const vis_t *const *sel,
     uint32_t k;
     int j;
     for (k = 0; k < n_sel; k++) {
-        const seg_t *s = sel[k]->s;
+        const seg_t *s = vis[sel[k]].s;
         seen_t *e = &seen[k];
         e->wx = s->ax - mx;
         e->wy = s->ay - my;
@@ -488,30 +514,9 @@ static double sensor_value(const sim_world_t *w, int i, const vis_t *const *sel,
         const ray_t *ray = &w->ray[i][j];
         double dx = ch * ray->dx - sh * ray->dy;
         double dy = sh * ray->dx + ch * ray->dy;
-        double best = ray->tmax;
-        for (k = 0; k < n_sel; k++) {
-            const seen_t *e = &seen[k];
-            /* The ray o + t d, o = m - b d (b = SIM_WORLD_RAY_BACK_MM), meets the
-             * segment a + u e where t = (w x e) / (d x e) and
-             * u = (w x d) / (d x e), w = a - o = (a - m) + b d, so
-             * w x e = (a - m) x e + b (d x e) and w x d = (a - m) x d.
-             * A hit needs 0 <= t < best and 0 <= u <= 1, tested on the
-             * numerators so that only a hit divides. */
-            double den = dx * e->ey - dy * e->ex;
-            double tn = e->we + SIM_WORLD_RAY_BACK_MM * den;
-            double un = e->wx * dy - e->wy * dx;
-            if (den > 0.0) {
-                if (tn < 0.0 || tn >= best * den || un < 0.0 || un > den) {
-                    continue;
-                }
-            } else if (den < 0.0) {
-                if (tn > 0.0 || tn <= best * den || un > 0.0 || un < den) {
-                    continue;
-                }
-            } else {
-                continue;
-            }
-            best = tn / den;
+        double best = ray_meets(&seen[0], dx, dy, ray->tmax);
+        for (k = 1; k < n_sel; k++) {
+            best = ray_meets(&seen[k], dx, dy, best);
         }
         if (best < ray->tmax) {
             v += ray->weight * sim_ir_table_response(table, (best - SIM_WORLD_RAY_BACK_MM) * ray->cosa);
@@ -524,7 +529,8 @@ SIM_NOINLINE void sim_world_sense(const sim_world_t *w, double value[GNP_SENSORS
 {
     const double ch = w->ch, sh = w->sh, reach = w->sense_reach;
     vis_t vis[SIM_ARENA_MAX_SEGMENTS];
-    uint32_t n_vis = 0, k;
+    uint16_t sel[GNP_SENSORS][SIM_ARENA_MAX_SEGMENTS];
+    uint32_t n_vis = 0, n_sel[GNP_SENSORS] = {0}, k;
     int i;
     /* The grid's lists hold for any heading and any point of a cell; keep
      * the segments that may be within sensing range of this pose. */
@@ -539,26 +545,38 @@ SIM_NOINLINE void sim_world_sense(const sim_world_t *w, double value[GNP_SENSORS
             v->uy = ch * e->s->ty - sh * e->s->tx;
         }
     }
-    for (i = 0; i < GNP_SENSORS && n_vis == 0; i++) {
-        value[i] = 0.0; /* open space: nothing to cast against */
+    if (n_vis == 0) {
+        for (i = 0; i < GNP_SENSORS; i++) {
+            value[i] = 0.0; /* open space: nothing to cast against */
+        }
+        return;
     }
-    for (; i < GNP_SENSORS; i++) {
-        const fan_t *f = &w->fan[i];
-        const vis_t *sel[SIM_ARENA_MAX_SEGMENTS];
-        uint32_t n_sel = 0;
-        /* The segments this sensor's fan may reach (usually none or one):
-         * the others cannot give a hit, so the rays' result is the same. */
-        for (k = 0; k < n_vis; k++) {
-            const vis_t *v = &vis[k];
-            double h = v->h + v->uy * f->x - v->ux * f->y;
-            double a = v->a + v->ux * f->x + v->uy * f->y;
-            if (may_be_within(v->s, h, a, f->r)) {
-                sel[n_sel++] = v;
+    /* The segments each sensor's fan may reach (usually none or one): the
+     * others cannot give a hit, so the rays' result is the same.  The
+     * fans' distances to a segment's line all at once (a loop the compiler
+     * vectorises), then the along bound for those near it. */
+    for (k = 0; k < n_vis; k++) {
+        const vis_t *v = &vis[k];
+        double off[GNP_SENSORS];
+        for (i = 0; i < GNP_SENSORS; i++) {
+            off[i] = v->h + v->uy * w->fan_x[i] - v->ux * w->fan_y[i];
+        }
+        for (i = 0; i < GNP_SENSORS; i++) {
+            double r = w->fan_r[i], a;
+            if (fabs(off[i]) > r) {
+                continue;
+            }
+            a = v->a + v->ux * w->fan_x[i] + v->uy * w->fan_y[i];
+            if (a >= -r && a <= v->s->len + r) {
+                sel[i][n_sel[i]++] = (uint16_t)k;
             }
         }
-        value[i] = n_sel > 0 ? sensor_value(w, i, sel, n_sel) : 0.0;
+    }
+    for (i = 0; i < GNP_SENSORS; i++) {
+        value[i] = n_sel[i] > 0 ? sensor_value(w, i, vis, sel[i], n_sel[i]) : 0.0;
     }
 }
+
 
 void sim_world_read_ir(const sim_world_t *w, double sigma, sim_rng_t *rng, uint16_t out[GNP_SENSORS],
                        uint16_t clean[GNP_SENSORS])
