@@ -68,6 +68,7 @@ help:
 	@echo "make emu-test        replay traces on the host and under QEMU, compare byte for byte"
 	@echo "make firmware-bench  instructions per control step on the emulated Cortex-M0 / M3"
 	@echo "make bench           simulator robot-steps/s and callgrind instructions per step"
+	@echo "make bench-train     the same split for the default training's own episodes (6 min)"
 	@echo "make reproduce       the paper's experiment into results/RESULTS (RUNS GENERATIONS ...)"
 	@echo "make reproduce-quick every stage of it at a small scale (a few minutes)"
 	@echo "make analysis        remake tables, figures and REPORT.md of results/RESULTS"
@@ -310,6 +311,30 @@ bench: $(GNP)
 	  echo "callgrind ($$what): $$ir instructions / $$steps robot steps = $$((ir / steps)) instructions per robot step"; \
 	  $(PYTHON) host_sim/bench_split.py $(B)/bench/callgrind-$$name.out $$steps $$name \
 	    --previous $(BENCH_FIGURES) $(if $(BENCH_SAVE),--save $(BENCH_FIGURES)); \
+	done
+
+# `make bench-train`: the same split for the trainer's own episodes (the
+# default preset, 1 thread, under callgrind counting sim_episode_run):
+# generations 0-2 (random and first-evolved genomes), and 200-202 resumed
+# from the end of a full default run (evolved ones).  About 6 minutes.
+BENCH_TRAIN := $(B)/bench/train
+.PHONY: bench-train
+bench-train: $(GNP)
+	@command -v valgrind >/dev/null || { echo "bench-train: valgrind is not installed (make deps)" >&2; exit 1; }
+	@mkdir -p $(BENCH_TRAIN)
+	$(Q)valgrind --tool=callgrind --callgrind-out-file=$(BENCH_TRAIN)/early.out --toggle-collect=sim_episode_run \
+	    $(GNP) train --preset default --generations 3 --threads 1 --run $(BENCH_TRAIN)/early --force --quiet \
+	    > $(BENCH_TRAIN)/early.txt 2> $(BENCH_TRAIN)/early.log
+	$(Q)$(GNP) train --preset default --run $(BENCH_TRAIN)/late --force --quiet > $(BENCH_TRAIN)/full.txt
+	$(Q)valgrind --tool=callgrind --callgrind-out-file=$(BENCH_TRAIN)/late.out --toggle-collect=sim_episode_run \
+	    $(GNP) train --resume --run $(BENCH_TRAIN)/late --generations 203 --threads 1 --quiet \
+	    > $(BENCH_TRAIN)/late.txt 2> $(BENCH_TRAIN)/late.log
+	@sed -n 's/^throughput: /  default training (2 threads): /p' $(BENCH_TRAIN)/full.txt
+	@set -e; for g in early late; do \
+	  steps=$$(sed -n 's/.*evaluations, \([0-9]*\) robot steps.*/\1/p' $(BENCH_TRAIN)/$$g.txt); \
+	  echo "callgrind (trainer, generations $$(sed -n 's/.*generations \([0-9.]*\),.*/\1/p' $(BENCH_TRAIN)/$$g.txt)): $$steps robot steps"; \
+	  $(PYTHON) host_sim/bench_split.py $(BENCH_TRAIN)/$$g.out $$steps train-$$g --previous $(BENCH_FIGURES) \
+	    $(if $(BENCH_SAVE),--save $(BENCH_FIGURES)); \
 	done
 
 # `make sim-plots`: the figures of docs/simulator.md, remade from the
