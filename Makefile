@@ -75,9 +75,11 @@ BEHAVIOUR_REPS  ?= 3
 STUDY ?= paper
 SHARD ?=
 
-# make bench: episodes timed, and episodes run under callgrind.
-BENCH_EPISODES    ?= 200
+# make bench: episodes timed, and episodes run under callgrind;
+# BENCH_SAVE=1 writes the figures measured into docs/bench-figures.txt.
+BENCH_EPISODES    ?= 1000
 BENCH_CG_EPISODES ?= 50
+BENCH_SAVE        ?=
 # make firmware-bench: steps of each synthetic trace.
 FW_BENCH_STEPS    ?= 20000
 # make fuzz-io-genome: seconds of fuzzing.
@@ -219,6 +221,9 @@ GA_TEST_OBJS  := $(GA_SRCS:%.c=$(B)/test/%.o)
 # make bench and make sim-plots measure and draw the hand-written wall
 # follower, a genome file committed with the project (not optional).
 WALL_FOLLOWER := genomes/wall_follower.json
+# The per-part instruction counts make bench compares with (committed).
+BENCH_FIGURES := docs/bench-figures.txt
+BENCH_TRAIN   := $(B)/bench/train
 SIM_PLOTS     := $(B)/sim-plots
 # make arena-plots: every shipped arena (the figure of docs/experiments.md).
 ARENA_FILES   := $(addprefix host_sim/arenas/,training.arena implementation.arena open_room.arena \
@@ -300,7 +305,7 @@ RV_OBJS             := $(FW_SRCS:%.c=$(B)/rv32/%.o) $(B)/rv32/$(PORT)/gnp_mem.o
 # whose tool is missing fails saying so.
 
 CORE_TESTS    := fixed rng fuzzy reward sarsa genome agent
-SIM_TESTS     := sim_ir sim_robot sim_arena sim_world sim_episode sim_determinism sim_behaviour
+SIM_TESTS     := sim_rng sim_ir sim_robot sim_arena sim_world sim_episode sim_determinism sim_behaviour
 IO_TESTS      := io_genome io_export
 GA_TESTS      := ga_ops ga_config ga_population ga_train
 SIM_TEST_BINS := $(SIM_TESTS:%=$(B)/test/tests/test_%)
@@ -351,7 +356,7 @@ REPRO_VARS = RESULTS=results/$(RESULTS) GNP=$(GNP) PYTHON=$(PYTHON) GENERATIONS=
 # Keep intermediate objects (test .o files) so a second make test rebuilds nothing.
 .SECONDARY:
 .PHONY: all help deps test unit-test gnp firmware-lib check-nomalloc sizes clean train \
-        bench sim-plots fuzz-io-genome firmware emu-test firmware-bench reproduce \
+        bench bench-train zig-table sim-plots fuzz-io-genome firmware emu-test firmware-bench reproduce \
         reproduce-quick analysis behaviour study study-quick study-plan study-report arena-plots \
         check-targets check-fresh-machine
 
@@ -365,7 +370,8 @@ help:
 	@echo "make firmware        robot and emulator images for GENOME (default trained), sizes, stack"
 	@echo "make emu-test        replay traces on the host and under QEMU, compare byte for byte"
 	@echo "make firmware-bench  instructions per control step on the emulated Cortex-M0 / M3"
-	@echo "make bench           simulator robot-steps/s and callgrind instructions per step"
+	@echo "make bench           simulator robot-steps/s and callgrind instructions per step, by part"
+	@echo "make bench-train     the same split for the default training's own episodes (6 min)"
 	@echo "make reproduce       the paper's experiment into results/RESULTS (RUNS GENERATIONS ...)"
 	@echo "make reproduce-quick every stage of it at a small scale (a few minutes)"
 	@echo "make analysis        remake tables, figures and REPORT.md of results/RESULTS"
@@ -504,24 +510,63 @@ $(B)/sim-O2/tests/test_sim_determinism: $(SIM_DET_TEST:%=$(B)/sim-O2/%) \
 	$(Q)$(CXX) $^ -lbox2d $(CMOCKA_LIBS) -lm -pthread -o $@
 
 # `make bench`: robot steps per second of the training workload (random
-# paper-shaped genomes, 8 noisy sensors, 1000-step episodes), one thread and
-# all cores; then instructions per robot step under callgrind, counting only
-# bench_measured_episodes() and what it calls (no start-up, no loading), for
+# paper-shaped genomes, 8 noisy sensors, 1000-step episodes), one thread
+# and through the pool on 1 and on all cores (the scaling efficiency); then
+# instructions per robot step under callgrind, counting only
+# bench_measured_episodes() and what it calls (no start-up, no loading),
+# split by part (host_sim/bench_split.py: sensing, noise, motion, Box2D,
+# agent, the rest) beside the committed figures of $(BENCH_FIGURES), for
 # random genomes and for the hand-written wall follower.
 bench: deps $(GNP)
 	@$(call need_pkgs,bench,$(BENCH_PKGS))
 	@$(GNP) bench --episodes $(BENCH_EPISODES)
 	@mkdir -p $(B)/bench
 	@set -e; for g in random $(WALL_FOLLOWER); do \
-	  if [ $$g = random ]; then opt=; what="random genomes"; else opt="--genome $$g"; what=$$g; fi; \
-	  valgrind --tool=callgrind --callgrind-out-file=$(B)/bench/callgrind.out \
+	  if [ $$g = random ]; then opt=; what="random genomes"; name=random; \
+	  else opt="--genome $$g"; what=$$g; name=$$(basename $$g .json); fi; \
+	  valgrind --tool=callgrind --callgrind-out-file=$(B)/bench/callgrind-$$name.out \
 	    --toggle-collect=bench_measured_episodes $(GNP) bench --episodes $(BENCH_CG_EPISODES) \
-	    --single-only $$opt > $(B)/bench/callgrind.txt 2> $(B)/bench/callgrind.log; \
-	  steps=$$(sed -n 's/^single thread: \([0-9]*\) robot steps.*/\1/p' $(B)/bench/callgrind.txt); \
-	  ir=$$(sed -n 's/^summary: \([0-9]*\)$$/\1/p' $(B)/bench/callgrind.out); \
-	  sed -n "s|^  steps through|  ($$what) steps through|p" $(B)/bench/callgrind.txt; \
+	    --single-only $$opt > $(B)/bench/callgrind-$$name.txt 2> $(B)/bench/callgrind-$$name.log; \
+	  steps=$$(sed -n 's/^single thread: \([0-9]*\) robot steps.*/\1/p' $(B)/bench/callgrind-$$name.txt); \
+	  ir=$$(sed -n 's/^summary: \([0-9]*\)$$/\1/p' $(B)/bench/callgrind-$$name.out); \
+	  sed -n "s|^  steps through|  ($$what) steps through|p" $(B)/bench/callgrind-$$name.txt; \
 	  echo "callgrind ($$what): $$ir instructions / $$steps robot steps = $$((ir / steps)) instructions per robot step"; \
+	  $(PYTHON) host_sim/bench_split.py $(B)/bench/callgrind-$$name.out $$steps $$name \
+	    --previous $(BENCH_FIGURES) $(if $(BENCH_SAVE),--save $(BENCH_FIGURES)); \
 	done
+
+# `make bench-train`: the same split for the trainer's own episodes (the
+# default preset, 1 thread, under callgrind counting sim_episode_run):
+# generations 0-2 (random and first-evolved genomes), and 200-202 resumed
+# from the end of a 200-generation default run (evolved ones).  About 6
+# minutes.
+bench-train: deps $(GNP)
+	@$(call need_pkgs,bench-train,$(BENCH_PKGS))
+	@mkdir -p $(BENCH_TRAIN)
+	$(Q)valgrind --tool=callgrind --callgrind-out-file=$(BENCH_TRAIN)/early.out --toggle-collect=sim_episode_run \
+	    $(GNP) train --preset default --generations 3 --threads 1 --run $(BENCH_TRAIN)/early --force --quiet \
+	    > $(BENCH_TRAIN)/early.txt 2> $(BENCH_TRAIN)/early.log
+	$(Q)$(GNP) train --preset default --generations 200 --run $(BENCH_TRAIN)/late --force --quiet \
+	    > $(BENCH_TRAIN)/full.txt
+	$(Q)valgrind --tool=callgrind --callgrind-out-file=$(BENCH_TRAIN)/late.out --toggle-collect=sim_episode_run \
+	    $(GNP) train --resume --run $(BENCH_TRAIN)/late --generations 203 --threads 1 --quiet \
+	    > $(BENCH_TRAIN)/late.txt 2> $(BENCH_TRAIN)/late.log
+	@sed -n 's/^throughput: /  default training, 200 generations (2 threads): /p' $(BENCH_TRAIN)/full.txt
+	@set -e; for g in early late; do \
+	  steps=$$(sed -n 's/.*evaluations, \([0-9]*\) robot steps.*/\1/p' $(BENCH_TRAIN)/$$g.txt); \
+	  echo "callgrind (trainer, generations $$(sed -n 's/.*generations \([0-9.]*\),.*/\1/p' $(BENCH_TRAIN)/$$g.txt)): $$steps robot steps"; \
+	  $(PYTHON) host_sim/bench_split.py $(BENCH_TRAIN)/$$g.out $$steps train-$$g --previous $(BENCH_FIGURES) \
+	    $(if $(BENCH_SAVE),--save $(BENCH_FIGURES)); \
+	done
+
+# The ziggurat's const tables (host_sim/sim/sim_zig_table.h, committed) and
+# the program that wrote them: make zig-table writes them again.
+$(B)/host/tools/sim_zig_gen: host_sim/sim/sim_zig_gen.c | deps
+	@mkdir -p $(@D)
+	$(call msg,CC-host,$<)
+	$(Q)$(CC) -std=c11 $(HOST_WARN) -O2 $(HOST_FP) $< -lm -o $@
+zig-table: $(B)/host/tools/sim_zig_gen
+	$(Q)$< > host_sim/sim/sim_zig_table.h
 
 # `make sim-plots`: the figures of docs/simulator.md, remade from the
 # simulator: the hand-written wall follower (a genome file, not C) in both

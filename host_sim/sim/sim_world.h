@@ -21,8 +21,9 @@
  *     continuous collision is on, so nothing tunnels) and decides where the
  *     walls let it end.  When Box2D's end point equals the free end point to
  *     within SIM_WORLD_FREE_TOL_MM (float rounding and negligible pushes), the
- *     free one is kept,
- *     so the trajectory does not depend on which path ran;
+ *     free one is kept, so the trajectory depends on which path ran only in
+ *     rare steps by corners, where Box2D's result depends on its own history
+ *     (docs/simulator.md, "Only when needed");
  *   - sensors: rays cast against the near segments directly (IR light is not
  *     a collision; Box2D's ray cast costs about 930 instructions a ray).
  */
@@ -43,6 +44,10 @@
  * disc, 1.5 mm larger than the robot, see sim_world.c) goes through Box2D. */
 #define SIM_WORLD_CLEARANCE_MM 0.5
 #define SIM_WORLD_FREE_TOL_MM 5.0e-3
+/* A sensor's rays start this far behind it, inside the body, so that a
+ * sensor at or just past a wall (s2 and s3 sit 0.5 mm outside the 27.5 mm
+ * body) still sees that wall at distance <= 0 (1023). */
+#define SIM_WORLD_RAY_BACK_MM 10.0
 
 typedef struct sim_world sim_world_t;
 
