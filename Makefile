@@ -80,6 +80,8 @@ SHARD ?=
 BENCH_EPISODES    ?= 1000
 BENCH_CG_EPISODES ?= 50
 BENCH_SAVE        ?=
+# make bench-train: the generations of the full run it resumes from.
+BENCH_TRAIN_GENERATIONS ?= 200
 # make firmware-bench: steps of each synthetic trace.
 FW_BENCH_STEPS    ?= 20000
 # make fuzz-io-genome: seconds of fuzzing.
@@ -372,6 +374,7 @@ help:
 	@echo "make firmware-bench  instructions per control step on the emulated Cortex-M0 / M3"
 	@echo "make bench           simulator robot-steps/s and callgrind instructions per step, by part"
 	@echo "make bench-train     the same split for the default training's own episodes (6 min)"
+	@echo "make zig-table       write the ziggurat's const tables again (host_sim/sim/sim_zig_table.h)"
 	@echo "make reproduce       the paper's experiment into results/RESULTS (RUNS GENERATIONS ...)"
 	@echo "make reproduce-quick every stage of it at a small scale (a few minutes)"
 	@echo "make analysis        remake tables, figures and REPORT.md of results/RESULTS"
@@ -537,21 +540,22 @@ bench: deps $(GNP)
 
 # `make bench-train`: the same split for the trainer's own episodes (the
 # default preset, 1 thread, under callgrind counting sim_episode_run):
-# generations 0-2 (random and first-evolved genomes), and 200-202 resumed
-# from the end of a 200-generation default run (evolved ones).  About 6
-# minutes.
+# generations 0-2 (random and first-evolved genomes), and the three after
+# a BENCH_TRAIN_GENERATIONS-generation default run (evolved ones), resumed
+# from its end.  About 6 minutes.
 bench-train: deps $(GNP)
 	@$(call need_pkgs,bench-train,$(BENCH_PKGS))
 	@mkdir -p $(BENCH_TRAIN)
 	$(Q)valgrind --tool=callgrind --callgrind-out-file=$(BENCH_TRAIN)/early.out --toggle-collect=sim_episode_run \
 	    $(GNP) train --preset default --generations 3 --threads 1 --run $(BENCH_TRAIN)/early --force --quiet \
 	    > $(BENCH_TRAIN)/early.txt 2> $(BENCH_TRAIN)/early.log
-	$(Q)$(GNP) train --preset default --generations 200 --run $(BENCH_TRAIN)/late --force --quiet \
-	    > $(BENCH_TRAIN)/full.txt
+	$(Q)$(GNP) train --preset default --generations $(BENCH_TRAIN_GENERATIONS) --run $(BENCH_TRAIN)/late \
+	    --force --quiet > $(BENCH_TRAIN)/full.txt
 	$(Q)valgrind --tool=callgrind --callgrind-out-file=$(BENCH_TRAIN)/late.out --toggle-collect=sim_episode_run \
-	    $(GNP) train --resume --run $(BENCH_TRAIN)/late --generations 203 --threads 1 --quiet \
-	    > $(BENCH_TRAIN)/late.txt 2> $(BENCH_TRAIN)/late.log
-	@sed -n 's/^throughput: /  default training, 200 generations (2 threads): /p' $(BENCH_TRAIN)/full.txt
+	    $(GNP) train --resume --run $(BENCH_TRAIN)/late --generations $$(($(BENCH_TRAIN_GENERATIONS) + 3)) \
+	    --threads 1 --quiet > $(BENCH_TRAIN)/late.txt 2> $(BENCH_TRAIN)/late.log
+	@sed -n 's/^throughput: /  default training, $(BENCH_TRAIN_GENERATIONS) generations (all cores): /p' \
+	    $(BENCH_TRAIN)/full.txt
 	@set -e; for g in early late; do \
 	  steps=$$(sed -n 's/.*evaluations, \([0-9]*\) robot steps.*/\1/p' $(BENCH_TRAIN)/$$g.txt); \
 	  echo "callgrind (trainer, generations $$(sed -n 's/.*generations \([0-9.]*\),.*/\1/p' $(BENCH_TRAIN)/$$g.txt)): $$steps robot steps"; \
