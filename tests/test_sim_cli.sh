@@ -85,6 +85,8 @@ expect_bad "--alpha" -g $WF --alpha 1.5 -o "$dir/bad.csv"
 expect_bad "unknown option" -g $WF --speed 3 -o "$dir/bad.csv"
 "$GNP" bench --episodes 0 >/dev/null 2>&1
 [ $? -eq 2 ] || fail "gnp bench --episodes 0 did not exit 2"
+"$GNP" bench --threads 257 >/dev/null 2>"$dir/bench.err"
+[ $? -eq 2 ] && grep -q "not a thread count in 0..256" "$dir/bench.err" || fail "gnp bench --threads 257 not refused"
 
 # ---- gnp bench: the batch equals the sequential run -------------------------
 "$GNP" bench --episodes 8 --steps 300 --threads 2 >"$dir/bench.out" || fail "gnp bench failed"

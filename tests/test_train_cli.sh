@@ -24,6 +24,7 @@ expect_bad() {
 expect_bad "--bogus" --bogus
 expect_bad "--threads: 'x'" --threads x --run "$dir/r"
 expect_bad "--generations" --preset tiny --generations 0 --run "$dir/r"
+expect_bad "--threads: '100000' is not a thread count in 0..256" --preset tiny --threads 100000 --run "$dir/r"
 expect_bad "ga.population" --preset tiny --population 1 --run "$dir/r"
 expect_bad "unknown setting" --preset tiny --set ga.nonsense=3 --run "$dir/r"
 expect_bad "configs/nosuch.ini" --preset nosuch --run "$dir/r"

@@ -37,6 +37,13 @@ typedef struct {
 int cli_parse_u64(const char *text, uint64_t max, uint64_t *out);
 int cli_parse_real(const char *text, double lo, double hi, double *out);
 
+/* Threads, one bound for every command that takes them (0 = all online
+ * cores): a thread count beyond this is a typo, and each thread costs a
+ * world and a stack.  cli_parse_threads prints "gnp CMD: FLAG: ..." and
+ * returns -1 for anything else. */
+#define CLI_THREADS_MAX 256
+int cli_parse_threads(const char *cmd, const char *flag, const char *text, unsigned *out);
+
 /* Subcommands (each defined in cmd_<name>.c). */
 int cmd_version(int argc, char **argv);
 int cmd_eval(int argc, char **argv);

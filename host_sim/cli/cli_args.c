@@ -2,6 +2,7 @@
  * (see cli.h). */
 #include <ctype.h>
 #include <errno.h>
+#include <stdio.h>
 #include <stdlib.h>
 
 #include "cli/cli.h"
@@ -34,5 +35,17 @@ int cli_parse_real(const char *text, double lo, double hi, double *out)
         return -1;
     }
     *out = v;
+    return 0;
+}
+
+int cli_parse_threads(const char *cmd, const char *flag, const char *text, unsigned *out)
+{
+    uint64_t v;
+    if (cli_parse_u64(text, CLI_THREADS_MAX, &v) != 0) {
+        fprintf(stderr, "gnp %s: %s: '%s' is not a thread count in 0..%d (0 = all cores)\n", cmd, flag, text,
+                CLI_THREADS_MAX);
+        return -1;
+    }
+    *out = (unsigned)v;
     return 0;
 }

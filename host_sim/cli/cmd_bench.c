@@ -37,7 +37,7 @@ static void usage(FILE *out)
             "  -g, --genome FILE    run this genome file instead of random genomes\n"
             "  -e, --episodes N     episodes (default 200)\n"
             "  -n, --steps N        steps per episode (default 1000)\n"
-            "  -t, --threads T      threads of the second batch run (default 0 = all cores)\n"
+            "  -t, --threads T      threads of the second batch run, 0..256 (default 0 = all cores)\n"
             "  -s, --sigma S        sensor noise sigma (default 50)\n"
             "      --seed S         seed of the genomes and episodes (default 1)\n"
             "      --single-only    skip the batch run (for callgrind)\n"
@@ -207,7 +207,8 @@ int cmd_bench(int argc, char **argv)
         {NULL, 0, NULL, 0},
     };
     const char *arena_path = "host_sim/arenas/training.arena", *genome_path = NULL;
-    unsigned long episodes = 200, steps = 1000, threads = 0, seed = 1;
+    unsigned long episodes = 200, steps = 1000, seed = 1;
+    unsigned threads = 0;
     double sigma = 50.0;
     sim_ir_model_t ir = SIM_IR_DEFAULT;
     int single_only = 0, c, rc = CLI_OK;
@@ -240,8 +241,7 @@ int cmd_bench(int argc, char **argv)
             }
             break;
         case 't':
-            if (parse_count(optarg, 1024, &threads) != 0) {
-                fprintf(stderr, "gnp bench: --threads: '%s' is not a count in 0..1024\n", optarg);
+            if (cli_parse_threads("bench", "--threads", optarg, &threads) != 0) {
                 return CLI_BAD_INPUT;
             }
             break;

@@ -93,7 +93,7 @@ static void usage(FILE *out)
             CLI_MODEL_HELP
             "                      (one IR model for all genomes of a call)\n"
             "  -s, --seed N         base seed (default 1)\n"
-            "  -j, --threads N      worker threads (default: all cores)\n"
+            "  -j, --threads N      worker threads, 0..256 (default 0: all cores)\n"
             "      --visits FILE    also count node/connection visits (repetition 0 of each\n"
             "                       start) into FILE: genome, node, sub, branch, conn, count\n"
             "  -h, --help           this text\n"
@@ -204,8 +204,7 @@ static int parse_args(int argc, char **argv, eval_opts_t *o, int *first_genome)
             o->seed = v;
             break;
         case 'j':
-            if (parse_uint("--threads", optarg, 256, &v) != 0) return CLI_BAD_INPUT;
-            o->threads = (unsigned)v;
+            if (cli_parse_threads("eval", "--threads", optarg, &o->threads) != 0) return CLI_BAD_INPUT;
             break;
         case OPT_EPS: if (parse_prob("--epsilon", optarg, &o->epsilon) != 0) return CLI_BAD_INPUT; break;
         case OPT_ALPHA: if (parse_prob("--alpha", optarg, &o->alpha) != 0) return CLI_BAD_INPUT; break;

@@ -27,7 +27,7 @@ static void usage(FILE *out)
             "  --generations N     run.generations\n"
             "  --population N      ga.population (offspring counts keep their proportions)\n"
             "  --seed N            run.seed\n"
-            "  --threads N         evaluation threads, 0 = all cores (default); results do\n"
+            "  --threads N         evaluation threads, 0..256, 0 = all cores (default); results do\n"
             "                      not depend on it\n"
             "  --set SECTION.KEY=VALUE   any setting (repeatable; listed below)\n"
             "  --resume            continue the run in --run from its checkpoint; only\n"
@@ -65,17 +65,6 @@ enum {
 
 #define MAX_SETS 64
 
-static int parse_u32(const char *flag, const char *s, uint32_t *out)
-{
-    uint64_t v;
-    if (cli_parse_u64(s, UINT32_MAX, &v) != 0) {
-        fprintf(stderr, "gnp train: %s: '%s' is not a non-negative integer\n", flag, s);
-        return -1;
-    }
-    *out = (uint32_t)v;
-    return 0;
-}
-
 int cmd_train(int argc, char **argv)
 {
     static const struct option options[] = {
@@ -100,6 +89,7 @@ int cmd_train(int argc, char **argv)
     const char *sets[MAX_SETS];
     size_t n_sets = 0, k;
     bool quiet = false;
+    unsigned threads;
     char path[GA_PATH_MAX], run_buf[GA_PATH_MAX], err[GA_ERR_LEN];
     ga_config_t cfg;
     ga_train_options_t opt;
@@ -130,9 +120,10 @@ int cmd_train(int argc, char **argv)
             seed = optarg;
             break;
         case OPT_THREADS:
-            if (parse_u32("--threads", optarg, &opt.threads) != 0) {
+            if (cli_parse_threads("train", "--threads", optarg, &threads) != 0) {
                 return CLI_BAD_INPUT;
             }
+            opt.threads = threads;
             break;
         case OPT_SET:
             if (n_sets == MAX_SETS) {
