@@ -104,6 +104,8 @@ check_bad "--ir-model: 'k9' is not khepera1 or khepera2" -o "$dir/bad.csv" --ir-
 check_bad "--signal: 'loud' is not noisy, clean or median3" -o "$dir/bad.csv" --signal loud $WF
 check_bad "--reps: must be at least 1" -o "$dir/bad.csv" -r 0 $WF
 check_bad "--threads: '300' is not a thread count in 0..256" -o "$dir/bad.csv" -j 300 $WF
+check_bad "$dir/none/v.csv: cannot write: directory $dir/none does not exist" -o "$dir/bad.csv" \
+    --visits "$dir/none/v.csv" $WF
 check_bad "--method: expected tsrl, rl or gnp" -o "$dir/bad.csv" --method xx $WF
 check_bad "--epsilon: expected a number in [0, 1]" -o "$dir/bad.csv" --epsilon 2 $WF
 check_bad "tests/data/genomes/bad_beta_ge_alpha.json" -o "$dir/bad.csv" tests/data/genomes/bad_beta_ge_alpha.json

@@ -76,6 +76,8 @@ expect_bad "has no start pose 'nowhere'" -g $WF --start nowhere -o "$dir/bad.csv
 expect_bad "over a wall or outside" -g $WF --pose 10,300,0 -o "$dir/bad.csv"
 expect_bad "--pose" -g $WF --pose 10,300 -o "$dir/bad.csv"
 expect_bad "--steps" -g $WF -n 0 -o "$dir/bad.csv"
+expect_bad "--output: $dir/none/r.csv: cannot write: directory $dir/none does not exist" -g $WF -o "$dir/none/r.csv"
+expect_bad "--output: an empty output path" -g $WF -o ""
 expect_bad "--ir-model: 'khepera9' is not khepera1 or khepera2" -g $WF --ir-model khepera9 -o "$dir/bad.csv"
 expect_bad "--score: 'dirty' is not clean or noisy" -g $WF --score dirty -o "$dir/bad.csv"
 expect_bad "--signal: 'x' is not noisy, clean or median3" -g $WF --signal x -o "$dir/bad.csv"

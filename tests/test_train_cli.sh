@@ -25,6 +25,10 @@ expect_bad "--bogus" --bogus
 expect_bad "--threads: 'x'" --threads x --run "$dir/r"
 expect_bad "--generations" --preset tiny --generations 0 --run "$dir/r"
 expect_bad "--threads: '100000' is not a thread count in 0..256" --preset tiny --threads 100000 --run "$dir/r"
+# An export path that cannot be written is refused before any training.
+expect_bad "$dir/none/x.json: cannot write: directory $dir/none does not exist" --preset tiny \
+    --export-json "$dir/none/x.json" --run "$dir/r"
+expect_bad "is a directory" --preset tiny --export-header "$dir" --run "$dir/r"
 expect_bad "ga.population" --preset tiny --population 1 --run "$dir/r"
 expect_bad "unknown setting" --preset tiny --set ga.nonsense=3 --run "$dir/r"
 expect_bad "configs/nosuch.ini" --preset nosuch --run "$dir/r"

@@ -241,6 +241,14 @@ static int parse_args(int argc, char **argv, eval_opts_t *o, int *first_genome)
         fprintf(stderr, "gnp eval: --out FILE is required\n");
         return CLI_BAD_INPUT;
     }
+    {
+        char err[1024];
+        if (io_file_check_writable(o->out_path, err, sizeof err) != 0 ||
+            (o->visits_path != NULL && io_file_check_writable(o->visits_path, err, sizeof err) != 0)) {
+            fprintf(stderr, "gnp eval: %s\n", err);
+            return CLI_BAD_INPUT;
+        }
+    }
     if (optind >= argc) {
         fprintf(stderr, "gnp eval: no genome files given\n");
         return CLI_BAD_INPUT;

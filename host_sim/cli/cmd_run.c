@@ -10,6 +10,7 @@
 
 #include "cli/cli.h"
 #include "cli/cli_model.h"
+#include "io/io_file.h"
 #include "ga/ga_ops.h"
 #include "io/io_genome.h"
 #include "sim/sim_episode.h"
@@ -220,6 +221,10 @@ int cmd_run(int argc, char **argv)
     }
     if (start_name != NULL && pose_text != NULL) {
         fprintf(stderr, "gnp run: --start and --pose exclude each other\n");
+        return CLI_BAD_INPUT;
+    }
+    if (io_file_check_writable(out_path, err, sizeof err) != 0) {
+        fprintf(stderr, "gnp run: --output: %s\n", err);
         return CLI_BAD_INPUT;
     }
     if (sim_arena_load(&arena, arena_path, err, sizeof err) != 0) {

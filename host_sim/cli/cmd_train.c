@@ -9,6 +9,7 @@
 #include "cli/cli.h"
 #include "ga/ga_config.h"
 #include "ga/ga_train.h"
+#include "io/io_file.h"
 
 static void usage(FILE *out)
 {
@@ -167,6 +168,13 @@ int cmd_train(int argc, char **argv)
     }
     if (opt.resume && opt.force) {
         fprintf(stderr, "gnp train: --resume and --force contradict each other\n");
+        return CLI_BAD_INPUT;
+    }
+    /* The exports are written at the very end: refuse a path they cannot
+     * go to now, not after the training. */
+    if ((opt.export_json != NULL && io_file_check_writable(opt.export_json, err, sizeof err) != 0) ||
+        (opt.export_header != NULL && io_file_check_writable(opt.export_header, err, sizeof err) != 0)) {
+        fprintf(stderr, "gnp train: %s\n", err);
         return CLI_BAD_INPUT;
     }
 

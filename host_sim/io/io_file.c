@@ -239,3 +239,36 @@ fail:
     free(tmp);
     return fail_errno(err, err_len, path, "cannot write", e);
 }
+
+int io_file_check_writable(const char *path, char *err, size_t err_len)
+{
+    const char *slash;
+    char *dir;
+    struct stat st;
+    int ok;
+    if (path == NULL || path[0] == '\0') {
+        io_set_err(err, err_len, "an empty output path");
+        return -1;
+    }
+    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode)) {
+        io_set_err(err, err_len, "%s: is a directory, not a file to write", path);
+        return -1;
+    }
+    slash = strrchr(path, '/');
+    dir = slash == NULL ? strdup(".") : (slash == path ? strdup("/") : strndup(path, (size_t)(slash - path)));
+    if (dir == NULL) {
+        io_set_err(err, err_len, "%s: out of memory", path);
+        return -1;
+    }
+    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
+        io_set_err(err, err_len, "%s: cannot write: directory %s does not exist", path, dir);
+        free(dir);
+        return -1;
+    }
+    ok = access(dir, W_OK | X_OK) == 0;
+    if (!ok) {
+        io_set_err(err, err_len, "%s: cannot write: directory %s is not writable", path, dir);
+    }
+    free(dir);
+    return ok ? 0 : -1;
+}

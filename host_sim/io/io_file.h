@@ -46,4 +46,10 @@ int io_file_read(const char *path, size_t max_len, char **data, size_t *len, cha
 int io_file_write_atomic(const char *path, const void *data, size_t len, char *err,
                          size_t err_len);
 
+/* Whether io_file_write_atomic(path, ...) can succeed, checked before any
+ * work so that a long run does not fail at its end: path is not empty and
+ * not a directory, and its directory exists and is writable.  0, or -1
+ * with "path: why" in err. */
+int io_file_check_writable(const char *path, char *err, size_t err_len);
+
 #endif /* IO_FILE_H */
