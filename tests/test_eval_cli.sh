@@ -106,6 +106,9 @@ check_bad "--reps: must be at least 1" -o "$dir/bad.csv" -r 0 $WF
 check_bad "--threads: '300' is not a thread count in 0..256" -o "$dir/bad.csv" -j 300 $WF
 check_bad "$dir/none/v.csv: cannot write: directory $dir/none does not exist" -o "$dir/bad.csv" \
     --visits "$dir/none/v.csv" $WF
+cp $WF "$dir/self.json"
+check_bad "is the input genome file $dir/self.json" -o "$dir/bad.csv" --visits "$dir/self.json" "$dir/self.json"
+cmp -s "$dir/self.json" $WF || fail "gnp eval overwrote its own genome"
 check_bad "--method: expected tsrl, rl or gnp" -o "$dir/bad.csv" --method xx $WF
 check_bad "--epsilon: expected a number in [0, 1]" -o "$dir/bad.csv" --epsilon 2 $WF
 check_bad "tests/data/genomes/bad_beta_ge_alpha.json" -o "$dir/bad.csv" tests/data/genomes/bad_beta_ge_alpha.json

@@ -117,4 +117,11 @@ grep -q "bad_beta_ge_alpha.json: node 3 sub 1: beta >= alpha" "$dir/err" || fail
 [ $? -eq 2 ] || fail "no argument does not exit 2"
 "$GNP" validate tests/data/genomes/good_small.json tests/data/genomes/bad_truncated.json >/dev/null 2>&1
 [ $? -eq 2 ] || fail "gnp validate accepts a truncated file"
+# An output that is the input itself (here through a hard link) is refused,
+# and the input is left as it was.
+cp tests/data/genomes/good_small.json "$dir/self.json"
+ln "$dir/self.json" "$dir/link.json"
+"$GNP" export "$dir/self.json" -o "$dir/link.json" 2>"$dir/self.err"
+[ $? -eq 2 ] && grep -q "is the input genome file itself" "$dir/self.err" || fail "export over its own input not refused"
+cmp -s "$dir/self.json" tests/data/genomes/good_small.json || fail "export changed its own input"
 echo "test_io_export_header: ok"

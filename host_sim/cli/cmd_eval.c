@@ -257,6 +257,18 @@ static int parse_args(int argc, char **argv, eval_opts_t *o, int *first_genome)
         fprintf(stderr, "gnp eval: at most %d genome files\n", EVAL_MAX_GENOMES);
         return CLI_BAD_INPUT;
     }
+    for (c = optind; c < argc; c++) {
+        if (io_file_same(o->out_path, argv[c]) || io_file_same(o->visits_path, argv[c])) {
+            fprintf(stderr, "gnp eval: an output is the input genome file %s: refusing to overwrite it\n",
+                    argv[c]);
+            return CLI_BAD_INPUT;
+        }
+    }
+    if (io_file_same(o->out_path, o->arena_path) || io_file_same(o->visits_path, o->arena_path) ||
+        io_file_same(o->out_path, o->visits_path)) {
+        fprintf(stderr, "gnp eval: --out, --visits and --arena must be different files\n");
+        return CLI_BAD_INPUT;
+    }
     *first_genome = optind;
     return CLI_OK;
 }

@@ -105,6 +105,11 @@ int cmd_export(int argc, char **argv)
         snprintf(default_path, sizeof default_path, "%s/%s.h", EXPORT_DEFAULT_DIR, meta.name);
         out_path = default_path;
     }
+    if (io_file_same(in_path, out_path)) {
+        fprintf(stderr, "gnp export: -o %s is the input genome file itself: refusing to overwrite it\n",
+                out_path);
+        return CLI_BAD_INPUT;
+    }
     /* Header generation can still reject the metadata (a fitness too large
      * for the ppm macro): that is bad input, not an I/O error. */
     text = io_export_header_text(&g, &meta, in_path, err, sizeof err);

@@ -227,6 +227,10 @@ int cmd_run(int argc, char **argv)
         fprintf(stderr, "gnp run: --output: %s\n", err);
         return CLI_BAD_INPUT;
     }
+    if (io_file_same(out_path, genome_path) || io_file_same(out_path, arena_path)) {
+        fprintf(stderr, "gnp run: --output %s is one of its inputs: refusing to overwrite it\n", out_path);
+        return CLI_BAD_INPUT;
+    }
     if (sim_arena_load(&arena, arena_path, err, sizeof err) != 0) {
         fprintf(stderr, "gnp run: %s\n", err);
         return CLI_BAD_INPUT;

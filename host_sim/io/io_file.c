@@ -272,3 +272,12 @@ int io_file_check_writable(const char *path, char *err, size_t err_len)
     free(dir);
     return ok ? 0 : -1;
 }
+
+int io_file_same(const char *a, const char *b)
+{
+    struct stat sa, sb;
+    if (a == NULL || b == NULL || stat(a, &sa) != 0 || stat(b, &sb) != 0) {
+        return 0;
+    }
+    return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}

@@ -52,4 +52,9 @@ int io_file_write_atomic(const char *path, const void *data, size_t len, char *e
  * with "path: why" in err. */
 int io_file_check_writable(const char *path, char *err, size_t err_len);
 
+/* 1 when a and b name the same existing file (same device and inode,
+ * whatever the spelling or links), else 0: an output that would replace
+ * one of the command's own inputs is refused before anything runs. */
+int io_file_same(const char *a, const char *b);
+
 #endif /* IO_FILE_H */
