@@ -239,9 +239,13 @@ int cmd_run(int argc, char **argv)
     if (pose_text != NULL) {
         double deg;
         char tail;
+        /* The same bounds as an arena file's numbers (sim_arena.h), and a
+         * heading within +-3600 degrees: beyond that a double no longer
+         * holds the angle to the degree. */
         if (sscanf(pose_text, "%lf,%lf,%lf%c", &ep.start.x, &ep.start.y, &deg, &tail) != 3 ||
-            !isfinite(ep.start.x) || !isfinite(ep.start.y) || !isfinite(deg)) {
-            return bad("--pose", pose_text, "X,Y,DEG (mm, mm, degrees)");
+            !(fabs(ep.start.x) <= SIM_ARENA_COORD_MAX) || !(fabs(ep.start.y) <= SIM_ARENA_COORD_MAX) ||
+            !(fabs(deg) <= 3600.0)) {
+            return bad("--pose", pose_text, "X,Y,DEG (mm, mm, degrees; |X|, |Y| <= 1e6, |DEG| <= 3600)");
         }
         ep.start.heading = sim_wrap_angle(deg * PI / 180.0);
         snprintf(start_label, sizeof start_label, "pose");
