@@ -669,6 +669,18 @@ gnp: $(GNP)
 
 # The trace format's users on the host include its headers from firmware/port.
 $(PORT_USERS:%=$(B)/host/%.o): HOST_CFLAGS += -I$(PORT)
+
+# gnp --version names the commit it was built from: a header rewritten only
+# when `git describe` changes, so nothing rebuilds otherwise (no git: unknown).
+$(B)/host/gnp_version.h: FORCE
+	@mkdir -p $(@D)
+	@d=$$(git describe --always --dirty 2>/dev/null || echo unknown); \
+	  printf '#define GNP_GIT_DESCRIPTION "%s"\n' "$$d" > $@.tmp; \
+	  if cmp -s $@.tmp $@; then rm -f $@.tmp; else mv $@.tmp $@; fi
+$(B)/host/host_sim/cli/gnp_main.o: $(B)/host/gnp_version.h
+$(B)/host/host_sim/cli/gnp_main.o: HOST_CFLAGS += -I$(B)/host
+.PHONY: FORCE
+FORCE:
 $(PORT_USERS:%=$(B)/test/%.o) $(B)/test/tests/test_trace.o $(B)/test/tests/test_trace_genome.o: \
     TEST_CFLAGS += -I$(PORT)
 

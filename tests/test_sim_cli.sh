@@ -57,6 +57,15 @@ cmp -s "$dir/run.csv" "$dir/other.csv" && fail "seeds 9 and 10 gave the same run
     fail "plot_trajectory.py failed"
 [ -s "$dir/run.png" ] && head -c 8 "$dir/run.png" | grep -q PNG || fail "no PNG written"
 
+# ---- the program's version, and -h for every command ------------------------
+v=$("$GNP" --version) || fail "gnp --version failed"
+echo "$v" | grep -q '^gnp (GNP-TSRL) [0-9.]*, built from ' || fail "gnp --version: $v"
+echo "$v" | grep -q '^genome format [0-9]*, ' || fail "gnp --version names no genome format: $v"
+[ "$("$GNP" -V)" = "$v" ] && [ "$("$GNP" version)" = "$v" ] || fail "gnp -V / gnp version differ from --version"
+for c in train run eval export validate record replay bench; do
+    "$GNP" $c -h >/dev/null || fail "gnp $c -h: exit $?"
+done
+
 # ---- bad input: exit 2, a message naming the culprit, nothing written --------
 expect_bad() { # expect_bad "message part" args...
     want=$1

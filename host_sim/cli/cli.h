@@ -16,6 +16,10 @@
 #include <stdint.h>
 
 
+/* The program's version: the first complete version was 1.0; 1.1 has the
+ * revised model (score vs learning signal, the Khepera I table). */
+#define GNP_PROGRAM_VERSION "1.1"
+
 #define CLI_OK 0
 #define CLI_FAILED 1
 #define CLI_BAD_INPUT 2

@@ -37,7 +37,7 @@ static void usage(FILE *out)
             "  --export-json FILE  at the end, also save the best genome to FILE\n"
             "  --export-header FILE   and its C header to FILE\n"
             "  --quiet             no progress line (it is shown only on a terminal anyway)\n"
-            "  --help              this text\n"
+            "  -h, --help          this text\n"
             "\n"
             "Exit status: 0 done, 1 failed (I/O), 2 bad input (flags, config, arena, run dir).\n"
             "\nSettings (INI [section] key; defaults are the paper's Table 2, case A):\n");
@@ -100,7 +100,7 @@ int cmd_train(int argc, char **argv)
     ga_train_options_default(&opt);
     opterr = 0;
     optind = 1;
-    while ((c = getopt_long(argc, argv, "", options, NULL)) != -1) {
+    while ((c = getopt_long(argc, argv, "h", options, NULL)) != -1) {
         switch (c) {
         case OPT_PRESET:
             preset = optarg;
@@ -149,6 +149,7 @@ int cmd_train(int argc, char **argv)
             quiet = true;
             break;
         case OPT_HELP:
+        case 'h':
             usage(stdout);
             return CLI_OK;
         default:
