@@ -147,6 +147,8 @@ static void test_bad_files_name_file_line_and_key(void **state)
         {"[ga]\nmutate_function = maybe\n", {":2:", "mutate_function", "true or false"}},
         {"[ga]\nthis line has no equals sign\n", {":2:", "syntax", ""}},
         {"[learning]\nmethod = sarsa\n", {":2:", "method", "tsrl, rl, gnp"}},
+        {"[ga]\npc = 0.1\npm = 0.01\npc = 0.2\n", {":4:", "[ga] pc", "set twice"}},
+        {"[learning]\nsignal = loud\n", {":2:", "signal", "noisy, clean, median3"}},
     };
     size_t k, e;
     char err[GA_ERR_LEN];

@@ -275,6 +275,7 @@ typedef struct {
     char *err;
     size_t err_len;
     int failed;
+    bool seen[N_SETTINGS]; /* a key given twice is an error, not "last wins" */
 } load_ctx_t;
 
 static int on_setting(void *user, const char *section, const char *name, const char *value)
@@ -299,6 +300,13 @@ static int on_setting(void *user, const char *section, const char *name, const c
         ctx->failed = 1;
         return 0;
     }
+    if (ctx->seen[s - settings]) {
+        io_set_err(ctx->err, ctx->err_len, "[%s] %s: set twice in this file (which one is meant?)",
+                   section, name);
+        ctx->failed = 1;
+        return 0;
+    }
+    ctx->seen[s - settings] = true;
     if (apply(ctx->cfg, s, value, why, sizeof why) != 0) {
         io_set_err(ctx->err, ctx->err_len, "[%s] %s: %s", section, name, why);
         ctx->failed = 1;
@@ -309,7 +317,7 @@ static int on_setting(void *user, const char *section, const char *name, const c
 
 int ga_config_load(ga_config_t *cfg, const char *path, char *err, size_t err_len)
 {
-    load_ctx_t ctx = {cfg, path, err, err_len, 0};
+    load_ctx_t ctx = {cfg, path, err, err_len, 0, {false}};
     char msg[GA_ERR_LEN];
     FILE *f = fopen(path, "r");
     int rc, ch, line = 1;
