@@ -53,6 +53,30 @@ expect_bad "/config.ini: cannot open" --resume --run "$dir/nothing-here"
 # --force starts it again.
 "$gnp" train --preset tiny --quiet --generations 2 --force --run "$dir/done" >/dev/null ||
     fail "--force failed"
+# One writer per run directory: while a run trains, a second gnp train on
+# it (resumed or forced) exits 1 naming the directory, and writes nothing.
+"$gnp" train --preset tiny --generations 100000 --quiet --run "$dir/busy" >/dev/null 2>&1 &
+busy=$!
+n=0
+while [ ! -s "$dir/busy/log.csv" ] && [ $n -lt 100 ]; do sleep 0.1; n=$((n + 1)); done
+for how in "--resume" "--preset tiny --force"; do
+    # shellcheck disable=SC2086
+    "$gnp" train $how --quiet --run "$dir/busy" >/dev/null 2>"$dir/busy.err"
+    rc=$?
+    [ $rc -eq 1 ] && grep -q "run directory $dir/busy is in use by another gnp train" "$dir/busy.err" ||
+        { kill $busy; fail "a second gnp train $how on a busy run: exit $rc, $(cat "$dir/busy.err")"; }
+done
+kill -0 $busy 2>/dev/null || fail "the first run stopped: the second one disturbed it"
+kill -9 $busy
+wait $busy 2>/dev/null
+# A killed run's lock goes with it: the run resumes.
+"$gnp" train --resume --quiet --run "$dir/busy" --generations 100000 --threads 1 >/dev/null 2>&1 &
+again=$!
+sleep 1
+kill -0 $again 2>/dev/null || fail "a run killed with -9 could not be resumed"
+kill -9 $again
+wait $again 2>/dev/null
+
 # ga.validate: the run says which individual it saved and why, and best.json
 # records the validated individual's training fitness.
 out=$("$gnp" train --preset tiny --quiet --generations 2 --set ga.validate=5 --run "$dir/val") ||

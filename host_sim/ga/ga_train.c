@@ -3,9 +3,11 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
@@ -206,9 +208,38 @@ typedef struct {
     ga_checkpoint_info_t info;
     ga_evaluator_t *ev;
     ga_log_t log;
+    int lock_fd; /* the run directory, flock()ed while this run writes into it; -1 none */
 } run_t;
 
 enum { P_CONFIG, P_LOG, P_CHECKPOINT, P_BEST_JSON, P_BEST_H };
+
+/* One writer per run directory: an exclusive flock() on the directory
+ * itself (no lock file to leave behind), held until the process exits or
+ * ga_train returns.  A second gnp train on the same directory, resumed or
+ * forced, stops here before it writes anything. */
+static int lock_run_dir(run_t *run, char *err, size_t err_len)
+{
+    const char *dir = run->opt->run_dir;
+    if (run->lock_fd >= 0) {
+        return GA_TRAIN_OK;
+    }
+    run->lock_fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (run->lock_fd < 0) {
+        snprintf(err, err_len, "run directory %s: cannot open: %s", dir, strerror(errno));
+        return GA_TRAIN_FAILED;
+    }
+    if (flock(run->lock_fd, LOCK_EX | LOCK_NB) != 0) {
+        int e = errno;
+        close(run->lock_fd);
+        run->lock_fd = -1;
+        snprintf(err, err_len,
+                 e == EWOULDBLOCK ? "run directory %s is in use by another gnp train: nothing written"
+                                  : "run directory %s: cannot lock: %s",
+                 dir, strerror(e));
+        return GA_TRAIN_FAILED;
+    }
+    return GA_TRAIN_OK;
+}
 
 /* Set up a fresh run or restore a checkpoint.  Returns a GA_TRAIN_* code. */
 static int start(run_t *run, char *err, size_t err_len)
@@ -218,9 +249,14 @@ static int start(run_t *run, char *err, size_t err_len)
     ga_ops_params_t ops = ga_ops_params(cfg);
     int state = dir_state(opt->run_dir);
     size_t k;
+    int rc;
     if (state < 0) {
         snprintf(err, err_len, "run directory %s: not a readable directory", opt->run_dir);
         return GA_TRAIN_BAD_INPUT;
+    }
+    /* An existing directory is locked before anything in it is read. */
+    if (access(opt->run_dir, F_OK) == 0 && (rc = lock_run_dir(run, err, err_len)) != GA_TRAIN_OK) {
+        return rc;
     }
     if (opt->resume && access(run->paths[P_CHECKPOINT], F_OK) == 0) {
         ga_checkpoint_info_t *info = &run->info;
@@ -269,6 +305,9 @@ static int start(run_t *run, char *err, size_t err_len)
         }
         if (make_dirs(opt->run_dir, err, err_len) != 0) {
             return GA_TRAIN_FAILED;
+        }
+        if ((rc = lock_run_dir(run, err, err_len)) != GA_TRAIN_OK) {
+            return rc;
         }
         for (k = 0; k < sizeof run_files / sizeof run_files[0]; k++) {
             if (unlink(run->paths[k]) != 0 && errno != ENOENT) {
@@ -402,6 +441,7 @@ int ga_train(const ga_config_t *cfg, const ga_train_options_t *opt, ga_train_res
     int rc;
     memset(&run, 0, sizeof run);
     memset(&res, 0, sizeof res);
+    run.lock_fd = -1;
     run.cfg = cfg;
     run.opt = opt;
     if (opt->run_dir == NULL || opt->run_dir[0] == '\0') {
@@ -440,6 +480,9 @@ int ga_train(const ga_config_t *cfg, const ga_train_options_t *opt, ga_train_res
     ga_population_free(&run.cur);
     ga_population_free(&run.next);
     ga_evaluator_free(run.ev);
+    if (run.lock_fd >= 0) {
+        close(run.lock_fd); /* releases the lock */
+    }
     if (result != NULL) {
         *result = res;
     }
