@@ -57,6 +57,37 @@ cmp -s "$dir/run.csv" "$dir/other.csv" && fail "seeds 9 and 10 gave the same run
     fail "plot_trajectory.py failed"
 [ -s "$dir/run.png" ] && head -c 8 "$dir/run.png" | grep -q PNG || fail "no PNG written"
 
+# ---- special outputs: written in place, never replaced ----------------------
+# A FIFO gets the CSV streamed into it, and stays a FIFO.
+mkfifo "$dir/fifo"
+cat "$dir/fifo" >"$dir/fifo.out" &
+reader=$!
+"$GNP" run -g $WF -n 20 -o "$dir/fifo" >/dev/null || { kill $reader; fail "gnp run -o FIFO failed"; }
+# (Replaced, the FIFO would never see a writer: the reader is stopped, not waited for.)
+[ -p "$dir/fifo" ] || { kill $reader; fail "gnp run replaced the FIFO"; }
+wait $reader
+[ "$(grep -vc '^#' "$dir/fifo.out")" -eq 21 ] || fail "the FIFO did not get the CSV"
+# A symlink is followed: its target is replaced, the link stays.
+: >"$dir/target.csv"
+ln -s target.csv "$dir/link.csv"
+"$GNP" run -g $WF -n 20 -o "$dir/link.csv" >/dev/null || fail "gnp run -o symlink failed"
+[ -L "$dir/link.csv" ] && [ "$(grep -vc '^#' "$dir/target.csv")" -eq 21 ] || fail "the symlink was not followed"
+# "-" is standard output.
+[ "$("$GNP" run -g $WF -n 20 -o - | grep -c '^[0-9]*,')" -eq 20 ] || fail "gnp run -o - wrote no rows"
+# Device nodes of our own (mknod needs root; as root a regression would
+# replace a node in this directory, not in /dev): /dev/null's twin stays a
+# device, and /dev/full's reports its ENOSPC with exit 1.
+if mknod "$dir/null" c 1 3 2>/dev/null && mknod "$dir/full" c 1 7 2>/dev/null; then
+    "$GNP" run -g $WF -n 20 -o "$dir/null" >/dev/null || fail "gnp run -o a null device failed"
+    [ -c "$dir/null" ] || fail "gnp run replaced a character device"
+    "$GNP" run -g $WF -n 20 -o "$dir/full" >/dev/null 2>"$dir/full.err"
+    rc=$?
+    [ $rc -eq 1 ] && grep -q "No space left" "$dir/full.err" || fail "a full device: exit $rc, $(cat "$dir/full.err")"
+    [ -c "$dir/full" ] || fail "gnp run replaced the full device"
+else
+    echo "test_sim_cli: not root: the device-node checks need mknod (the FIFO check ran)"
+fi
+
 # ---- the program's version, and -h for every command ------------------------
 v=$("$GNP" --version) || fail "gnp --version failed"
 echo "$v" | grep -q '^gnp (GNP-TSRL) [0-9.]*, built from ' || fail "gnp --version: $v"

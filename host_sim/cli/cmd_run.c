@@ -61,17 +61,13 @@ static int write_csv(const char *path, const char *genome_path, const char *aren
                      const char *start_name, const sim_episode_t *ep, sim_ir_model_t ir,
                      const sim_trace_row_t *trace, const sim_episode_result_t *res)
 {
-    char tmp[4096];
-    FILE *f;
+    char *text = NULL, err[1024];
+    size_t len = 0;
+    FILE *f = open_memstream(&text, &len);
     uint32_t t;
     int k, ok;
-    if (snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp) {
-        fprintf(stderr, "gnp run: %s: path too long\n", path);
-        return -1;
-    }
-    f = fopen(tmp, "w");
     if (f == NULL) {
-        fprintf(stderr, "gnp run: %s: cannot write: %s\n", tmp, strerror(errno));
+        fprintf(stderr, "gnp run: out of memory\n");
         return -1;
     }
     fprintf(f, "# gnp run trajectory (docs/simulator.md): one row per 100 ms robot step\n");
@@ -103,9 +99,16 @@ static int write_csv(const char *path, const char *genome_path, const char *aren
     }
     ok = !ferror(f);
     ok &= fclose(f) == 0;
-    if (!ok || rename(tmp, path) != 0) {
-        fprintf(stderr, "gnp run: %s: write failed: %s\n", path, strerror(errno));
-        remove(tmp);
+    if (!ok) {
+        fprintf(stderr, "gnp run: out of memory formatting %s\n", path);
+        free(text);
+        return -1;
+    }
+    /* Atomic for a regular file; in place for a device, FIFO or "-". */
+    ok = io_file_write_atomic(path, text, len, err, sizeof err) == 0;
+    free(text);
+    if (!ok) {
+        fprintf(stderr, "gnp run: %s\n", err);
         return -1;
     }
     return 0;

@@ -1,4 +1,6 @@
 /* io_file.c - whole-file reads and atomic writes (see io_file.h). */
+/* realpath() is XSI: ask for it beside the POSIX the build selects. */
+#define _XOPEN_SOURCE 700
 #include "io/io_file.h"
 
 #include <errno.h>
@@ -188,14 +190,75 @@ static void sync_parent_dir(const char *path)
     free(dir);
 }
 
+/* Write all of data to fd (EINTR retried).  0, or -1 with errno set. */
+static int write_all(int fd, const char *p, size_t len)
+{
+    size_t done = 0;
+    while (done < len) {
+        ssize_t w = write(fd, p + done, len - done);
+        if (w < 0) {
+            if (errno == EINTR) {
+                continue;
+            }
+            return -1;
+        }
+        done += (size_t)w;
+    }
+    return 0;
+}
+
+/* "-", a character device, a FIFO or a socket: written in place, streaming
+ * (there is nothing to replace atomically, and renaming over /dev/null
+ * would destroy it). */
+static int write_in_place(const char *path, const void *data, size_t len, char *err, size_t err_len)
+{
+    int fd = strcmp(path, "-") == 0 ? STDOUT_FILENO : open(path, O_WRONLY | O_CLOEXEC);
+    int e;
+    if (fd < 0) {
+        return fail_errno(err, err_len, path, "cannot open", errno);
+    }
+    if (write_all(fd, data, len) != 0 || (fd == STDOUT_FILENO ? 0 : close(fd)) != 0) {
+        e = errno;
+        if (fd != STDOUT_FILENO) {
+            close(fd);
+        }
+        return fail_errno(err, err_len, path, "cannot write", e);
+    }
+    return 0;
+}
+
 int io_file_write_atomic(const char *path, const void *data, size_t len, char *err,
                          size_t err_len)
 {
-    char *tmp = temp_template(path);
-    const char *p = data;
-    size_t done = 0;
-    int fd, e;
+    char *tmp, *resolved = NULL;
+    int fd, e, rc;
+    struct stat st;
 
+    if (strcmp(path, "-") == 0) {
+        return write_in_place(path, data, len, err, err_len);
+    }
+    /* A symlink is followed: its target is what gets replaced. */
+    if (lstat(path, &st) == 0 && S_ISLNK(st.st_mode)) {
+        resolved = realpath(path, NULL);
+        if (resolved == NULL) {
+            return fail_errno(err, err_len, path, "cannot follow the symlink", errno);
+        }
+    }
+    if (stat(resolved != NULL ? resolved : path, &st) == 0 && !S_ISREG(st.st_mode)) {
+        if (S_ISDIR(st.st_mode)) {
+            free(resolved);
+            return fail_errno(err, err_len, path, "cannot write", EISDIR);
+        }
+        rc = write_in_place(resolved != NULL ? resolved : path, data, len, err, err_len);
+        free(resolved);
+        return rc;
+    }
+    if (resolved != NULL) {
+        rc = io_file_write_atomic(resolved, data, len, err, err_len);
+        free(resolved);
+        return rc;
+    }
+    tmp = temp_template(path);
     if (tmp == NULL) {
         return fail_errno(err, err_len, path, "cannot write", ENOMEM);
     }
@@ -205,15 +268,8 @@ int io_file_write_atomic(const char *path, const void *data, size_t len, char *e
         free(tmp);
         return fail_errno(err, err_len, path, "cannot create a temporary file beside it", e);
     }
-    while (done < len) {
-        ssize_t w = write(fd, p + done, len - done);
-        if (w < 0) {
-            if (errno == EINTR) {
-                continue;
-            }
-            goto fail;
-        }
-        done += (size_t)w;
+    if (write_all(fd, data, len) != 0) {
+        goto fail;
     }
     if (fchmod(fd, 0644) != 0 || fsync(fd) != 0) {
         goto fail;

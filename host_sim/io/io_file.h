@@ -42,7 +42,11 @@ int io_file_read(const char *path, size_t max_len, char **data, size_t *len, cha
                  size_t err_len);
 
 /* Replace path with exactly len bytes of data, atomically (see above).  The
- * new file gets mode 0644. */
+ * new file gets mode 0644.  Only a regular file (or a missing path) is
+ * replaced: "-" is standard output, and a character device, FIFO or socket
+ * is written in place (streaming; /dev/null stays /dev/null).  A symlink is
+ * followed and its target replaced.  Any write error (ENOSPC on /dev/full,
+ * say) is reported. */
 int io_file_write_atomic(const char *path, const void *data, size_t len, char *err,
                          size_t err_len);
 
