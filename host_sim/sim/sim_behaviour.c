@@ -18,14 +18,15 @@ void sim_behaviour_begin(sim_behaviour_acc_t *acc, const sim_arena_t *arena)
     memset(acc, 0, sizeof *acc);
     acc->arena = arena;
     for (k = 0; k < arena->n_segments; k++) {
-        total += segment_length(&arena->segment[k]);
+        acc->length[k] = segment_length(&arena->segment[k]);
+        total += acc->length[k];
     }
     /* Cells of SIM_BEHAVIOUR_CELL_MM, longer if the walls need more cells
      * than there are (each segment rounds its count up: one more each). */
     acc->cell_mm = fmax(SIM_BEHAVIOUR_CELL_MM,
                         total / (double)(SIM_BEHAVIOUR_MAX_CELLS - arena->n_segments));
     for (k = 0; k < arena->n_segments; k++) {
-        uint32_t n = (uint32_t)ceil(segment_length(&arena->segment[k]) / acc->cell_mm);
+        uint32_t n = (uint32_t)ceil(acc->length[k] / acc->cell_mm);
         acc->first_cell[k] = cells;
         cells += n > 0 ? n : 1;
     }
@@ -38,7 +39,8 @@ void sim_behaviour_begin(sim_behaviour_acc_t *acc, const sim_arena_t *arena)
         }
         for (j = p->first; j < p->first + p->count; j++) {
             acc->along_start[j] = acc->perimeter;
-            acc->perimeter += segment_length(&arena->segment[j]);
+            acc->perimeter += acc->length[j];
+            acc->on_boundary[j] = true;
         }
     }
 }
@@ -47,7 +49,10 @@ void sim_behaviour_add(sim_behaviour_acc_t *acc, double x, double y, bool contac
 {
     const sim_arena_t *a = acc->arena;
     double best = INFINITY, best_along = 0.0, bound = INFINITY, bound_along = 0.0;
-    uint32_t k, at = 0, p;
+    uint32_t k, at = 0;
+    /* One pass: the nearest wall of all, and the nearest point of the
+     * boundary (its segments are one run of indices, so the first minimum
+     * is the same as walking the boundary alone). */
     for (k = 0; k < a->n_segments; k++) {
         double u, d = sim_segment_nearest(&a->segment[k], x, y, &u);
         if (d < best) {
@@ -55,18 +60,9 @@ void sim_behaviour_add(sim_behaviour_acc_t *acc, double x, double y, bool contac
             best_along = u;
             at = k;
         }
-    }
-    for (p = 0; p < a->n_polys; p++) {
-        const sim_poly_t *poly = &a->poly[p];
-        if (poly->kind != SIM_POLY_BOUNDARY) {
-            continue;
-        }
-        for (k = poly->first; k < poly->first + poly->count; k++) {
-            double u, d = sim_segment_nearest(&a->segment[k], x, y, &u);
-            if (d < bound) {
-                bound = d;
-                bound_along = acc->along_start[k] + u * segment_length(&a->segment[k]);
-            }
+        if (acc->on_boundary[k] && d < bound) {
+            bound = d;
+            bound_along = acc->along_start[k] + u * acc->length[k];
         }
     }
     best -= SIM_ROBOT_RADIUS_MM;
@@ -113,7 +109,7 @@ sim_behaviour_t sim_behaviour_end(const sim_behaviour_acc_t *acc)
         return b;
     }
     for (k = 0; k < a->n_segments; k++) {
-        double len = segment_length(&a->segment[k]);
+        double len = acc->length[k];
         uint32_t n = acc->first_cell[k + 1] - acc->first_cell[k], c, hit = 0;
         for (c = 0; c < n; c++) {
             hit += acc->passed[acc->first_cell[k] + c];

@@ -52,7 +52,9 @@ typedef struct {
     uint32_t first_cell[SIM_ARENA_MAX_SEGMENTS + 1];
     uint8_t passed[SIM_BEHAVIOUR_MAX_CELLS];
     double perimeter;          /* of the boundary */
+    double length[SIM_ARENA_MAX_SEGMENTS];      /* of each segment */
     double along_start[SIM_ARENA_MAX_SEGMENTS]; /* boundary arc length at each boundary segment */
+    bool on_boundary[SIM_ARENA_MAX_SEGMENTS];
     uint32_t steps, band_steps, contact_steps;
     double wall_sum;
     double progress, last_along;
