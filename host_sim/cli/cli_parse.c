@@ -229,6 +229,13 @@ int cli_parse(const cli_spec_t *spec, int argc, char **argv, cli_flag_fn fn, voi
             cli_help_version(stdout);
             return CLI_OK;
         }
+        /* No flag takes an empty value: -o '' is a slip in a script (an
+         * unset variable), not a file name; say so before any work. */
+        if (e->has_arg && optarg[0] == '\0') {
+            fprintf(stderr, "gnp %s: %s: an empty value (%s)\n", spec->name, cli_flag_name(e->flag),
+                    e->alias != NULL && e->alias->arg != NULL ? e->alias->arg : cli_flag_info(e->flag)->arg);
+            return CLI_BAD_INPUT;
+        }
         if (fn(ctx, e->flag, e->has_arg ? optarg : NULL) != 0) {
             return CLI_BAD_INPUT;
         }

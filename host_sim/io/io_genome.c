@@ -604,30 +604,26 @@ static int parse_node(const io_json_ctx_t *c, const cJSON *jn, unsigned i, gnp_n
     return 0;
 }
 
-/* "0x" and 1..8 hex digits. */
+/* Exactly as io_genome writes it and docs/genome-format.md defines it:
+ * "0x" and 8 lowercase hex digits.  One spelling, so a checksum line can be
+ * compared, grepped and diffed as text. */
 static int parse_checksum(const io_json_ctx_t *c, const cJSON *v, uint32_t *out)
 {
     const char *s = cJSON_IsString(v) ? v->valuestring : NULL;
     uint32_t x = 0;
-    size_t k, n;
-    if (s == NULL || s[0] != '0' || (s[1] != 'x' && s[1] != 'X')) {
-        return io_json_fail(c, "checksum", "must be a string \"0x\" and 8 hex digits");
+    size_t k;
+    if (s == NULL || strncmp(s, "0x", 2) != 0 || strlen(s) != 10) {
+        return io_json_fail(c, "checksum", "must be a string \"0x\" and 8 lowercase hex digits");
     }
-    n = strlen(s + 2);
-    if (n < 1 || n > 8) {
-        return io_json_fail(c, "checksum", "must be a string \"0x\" and 8 hex digits");
-    }
-    for (k = 0; k < n; k++) {
-        char h = s[2 + k];
+    for (k = 2; k < 10; k++) {
+        char h = s[k];
         unsigned d;
         if (h >= '0' && h <= '9') {
             d = (unsigned)(h - '0');
         } else if (h >= 'a' && h <= 'f') {
             d = (unsigned)(h - 'a') + 10u;
-        } else if (h >= 'A' && h <= 'F') {
-            d = (unsigned)(h - 'A') + 10u;
         } else {
-            return io_json_fail(c, "checksum", "must be a string \"0x\" and 8 hex digits");
+            return io_json_fail(c, "checksum", "must be a string \"0x\" and 8 lowercase hex digits");
         }
         x = (x << 4) | d;
     }

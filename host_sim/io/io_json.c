@@ -38,6 +38,67 @@ static bool ends_inside_document(const char *text, size_t len)
     return in_string || depth > 0;
 }
 
+/* Offset of the first byte that does not belong to well-formed UTF-8
+ * (RFC 3629: no overlong forms, no surrogates, nothing above U+10FFFF),
+ * or len when all of it is.  JSON text is UTF-8 (RFC 8259 section 8.1);
+ * cJSON copies whatever bytes it is given into its strings. */
+static size_t utf8_invalid_at(const char *text, size_t len)
+{
+    size_t k = 0;
+    while (k < len) {
+        unsigned char b = (unsigned char)text[k];
+        unsigned char lo = 0x80, hi = 0xbf; /* the range of the second byte */
+        size_t n, j;
+        if (b < 0x80) {
+            k++;
+            continue;
+        }
+        if (b >= 0xc2 && b <= 0xdf) {
+            n = 1;
+        } else if (b >= 0xe0 && b <= 0xef) {
+            n = 2;
+            lo = b == 0xe0 ? 0xa0 : 0x80; /* overlong below U+0800 */
+            hi = b == 0xed ? 0x9f : 0xbf; /* U+D800..DFFF are surrogates */
+        } else if (b >= 0xf0 && b <= 0xf4) {
+            n = 3;
+            lo = b == 0xf0 ? 0x90 : 0x80; /* overlong below U+10000 */
+            hi = b == 0xf4 ? 0x8f : 0xbf; /* above U+10FFFF */
+        } else {
+            return k; /* a continuation byte, 0xc0/0xc1 (overlong) or 0xf5.. */
+        }
+        for (j = 1; j <= n; j++) {
+            unsigned char c = k + j < len ? (unsigned char)text[k + j] : 0;
+            if (c < (j == 1 ? lo : 0x80) || c > (j == 1 ? hi : 0xbf)) {
+                return k;
+            }
+        }
+        k += n + 1;
+    }
+    return len;
+}
+
+/* Offset of the first \u0000 escape inside a string, or len.  cJSON
+ * decodes it into a NUL that silently ends the C string it returns
+ * ("small\u0000-5" would read as "small"); no field of ours may hold one. */
+static size_t escaped_nul_at(const char *text, size_t len)
+{
+    size_t k;
+    bool in_string = false;
+    for (k = 0; k < len; k++) {
+        if (!in_string) {
+            in_string = text[k] == '"';
+        } else if (text[k] == '"') {
+            in_string = false;
+        } else if (text[k] == '\\') {
+            if (k + 5 < len && text[k + 1] == 'u' && memcmp(text + k + 2, "0000", 4) == 0) {
+                return k;
+            }
+            k++; /* the escaped character, whatever it is */
+        }
+    }
+    return len;
+}
+
 /* line:column (both from 1) of byte offset pos. */
 static void line_col(const char *text, size_t pos, unsigned long *line, unsigned long *col)
 {
@@ -69,6 +130,22 @@ cJSON *io_json_parse(const char *text, size_t len, const char *source, const cha
         unsigned long line, col;
         line_col(text, k, &line, &col);
         io_set_err(err, err_len, "%s:%lu:%lu: NUL byte: not a text file", source, line, col);
+        return NULL;
+    }
+    k = utf8_invalid_at(text, len);
+    if (k < len) {
+        unsigned long line, col;
+        line_col(text, k, &line, &col);
+        io_set_err(err, err_len, "%s:%lu:%lu: byte 0x%02x is not valid UTF-8 (JSON text must be UTF-8)",
+                   source, line, col, (unsigned)(unsigned char)text[k]);
+        return NULL;
+    }
+    k = escaped_nul_at(text, len);
+    if (k < len) {
+        unsigned long line, col;
+        line_col(text, k, &line, &col);
+        io_set_err(err, err_len, "%s:%lu:%lu: \\u0000 in a string: a NUL character is not allowed "
+                   "(it would cut the string short)", source, line, col);
         return NULL;
     }
     for (k = 0; k < len && (text[k] == ' ' || text[k] == '\n' || text[k] == '\r' || text[k] == '\t');

@@ -116,6 +116,26 @@ case("bad_checksum.json", re.sub(r'"checksum": "0x[0-9a-f]*"', '"checksum": "0x1
      "checksum: 0x")
 case("bad_edited.json", sub(good, '"speed": 5,', '"speed": 6,'),
      'delete the "checksum" field')
+case("bad_checksum_upper_x.json", sub(good, '"checksum": "0x', '"checksum": "0X'),
+     'checksum: must be a string "0x" and 8 lowercase hex digits')
+case("bad_checksum_short.json", re.sub(r'"checksum": "0x[0-9a-f]*"', '"checksum": "0x1f5ed6b"', good),
+     'checksum: must be a string "0x" and 8 lowercase hex digits')
+case("bad_checksum_upper_digits.json", re.sub(r'"checksum": "0x[0-9a-f]*"', '"checksum": "0x1F5ED6B4"', good),
+     'checksum: must be a string "0x" and 8 lowercase hex digits')
+# cJSON decodes \u0000 into a NUL that ends the C string: "small\u0000-5"
+# would load as "small".
+case("bad_name_escaped_nul.json", sub(good, '"small-5"', '"small\\u0000-5"'),
+     "\\u0000 in a string: a NUL character is not allowed")
+# Not UTF-8: a lone continuation byte, an overlong '/', an encoded surrogate
+# (U+D800), a code point above U+10FFFF, a sequence cut short.
+case("bad_utf8_continuation.json", good.encode().replace(b'"A"', b'"\x80A"', 1),
+     "byte 0x80 is not valid UTF-8")
+case("bad_utf8_overlong.json", good.encode().replace(b'"A"', b'"\xc0\xafA"', 1), "byte 0xc0 is not valid UTF-8")
+case("bad_utf8_surrogate.json", good.encode().replace(b'"A"', b'"\xed\xa0\x80A"', 1),
+     "byte 0xed is not valid UTF-8")
+case("bad_utf8_above_max.json", good.encode().replace(b'"A"', b'"\xf4\x90\x80\x80A"', 1),
+     "byte 0xf4 is not valid UTF-8")
+case("bad_utf8_cut.json", good.encode().replace(b'"A"', b'"\xe2\x82A"', 1), "byte 0xe2 is not valid UTF-8")
 case("bad_q_scale.json", sub(good, '"q_scale": 4096', '"q_scale": 1'), '"q_scale" is 1')
 
 with open("expected.tsv", "w") as f:
