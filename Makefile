@@ -428,7 +428,8 @@ TEST_BINS := $(CORE_TESTS:%=$(B)/test/tests/test_%) $(CORE_TESTS:%=$(B)/small/te
              $(IO_TEST_BINS) $(GA_TEST_BINS) $(DIST_TEST_BINS) $(B)/test/tests/test_trace $(B)/test/tests/test_port_kl02
 # The no-malloc check bites; gnp run / bench and the plot scripts; one
 # flag vocabulary across every command's --help, the manual page and
-# docs/cli.md, old spellings, the error path;
+# docs/cli.md, old spellings, the error path; every bad input of
+# docs/errors.md with its exit status and message;
 # plot_arenas.py on the shipped arenas; the exported header compiled
 # strictly and run; gnp train (resume after kill
 # -9, thread counts, bad input, under mpirun with 1-3 ranks); host vs QEMU byte for byte; the analysis
@@ -437,7 +438,8 @@ TEST_BINS := $(CORE_TESTS:%=$(B)/test/tests/test_%) $(CORE_TESTS:%=$(B)/small/te
 # results directory (tests/data/study_small), and its driver: the plan,
 # --list, refusals, shards, an interrupted run resumed; the shard a
 # process of a distributed study takes from its launcher (mpirun included).
-TEST_SCRIPTS := tests/test_check_nomalloc.sh tests/test_sim_cli.sh tests/test_cli_flags.sh tests/test_arenas.sh \
+TEST_SCRIPTS := tests/test_check_nomalloc.sh tests/test_sim_cli.sh tests/test_cli_flags.sh tests/test_errors.sh \
+                tests/test_arenas.sh \
                 tests/test_io_export_header.sh \
                 tests/test_train_resume.sh tests/test_train_threads.sh tests/test_train_cli.sh \
                 tests/test_train_mpi.sh \

@@ -122,6 +122,6 @@ grep -q "bad_beta_ge_alpha.json: node 3 sub 1: beta >= alpha" "$dir/err" || fail
 cp tests/data/genomes/good_small.json "$dir/self.json"
 ln "$dir/self.json" "$dir/link.json"
 "$GNP" export "$dir/self.json" -o "$dir/link.json" 2>"$dir/self.err"
-[ $? -eq 2 ] && grep -q "is the input genome file itself" "$dir/self.err" || fail "export over its own input not refused"
+[ $? -eq 2 ] && grep -q "is one of its inputs: refusing to overwrite it" "$dir/self.err" || fail "export over its own input not refused"
 cmp -s "$dir/self.json" tests/data/genomes/good_small.json || fail "export changed its own input"
 echo "test_io_export_header: ok"

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 
 #include "cli/cli.h"
+#include "io/io_file.h"
 
 /* Decimal digits only: no sign, no space, no 0x / leading-0 base guessing. */
 static int digits(const char *text, uint64_t *out)
@@ -80,5 +81,22 @@ int cli_arg_threads(const char *cmd, const char *text, unsigned *out)
         return CLI_BAD_INPUT;
     }
     *out = (unsigned)v;
+    return 0;
+}
+
+int cli_check_output(const char *cmd, const char *path, const char *const *inputs, int n_inputs)
+{
+    char err[1024];
+    int k;
+    if (io_file_check_writable(path, err, sizeof err) != 0) {
+        fprintf(stderr, "gnp %s: --output: %s\n", cmd, err);
+        return CLI_BAD_INPUT;
+    }
+    for (k = 0; k < n_inputs; k++) {
+        if (io_file_same(path, inputs[k])) {
+            fprintf(stderr, "gnp %s: --output %s is one of its inputs: refusing to overwrite it\n", cmd, path);
+            return CLI_BAD_INPUT;
+        }
+    }
     return 0;
 }

@@ -31,6 +31,14 @@ int cli_arg_real(const char *cmd, cli_flag_t flag, const char *text, double lo, 
 #define CLI_THREADS_MAX 256
 int cli_arg_threads(const char *cmd, const char *text, unsigned *out);
 
+/* An output file checked before any work: writable (io_file_check_writable)
+ * and none of the command's inputs (io_file_same; NULL entries skipped):
+ *
+ *   gnp CMD: --output: PATH: cannot write: directory D does not exist
+ *   gnp CMD: --output PATH is one of its inputs: refusing to overwrite it
+ */
+int cli_check_output(const char *cmd, const char *path, const char *const *inputs, int n_inputs);
+
 /* The message for any other bad value: "... 'TEXT' is not WANT". */
 int cli_arg_bad(const char *cmd, cli_flag_t flag, const char *text, const char *want);
 

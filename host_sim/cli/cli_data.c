@@ -112,20 +112,25 @@ int cli_data_path(const char *cmd, const char *rel, char *out, size_t len)
 }
 
 /* The names of dir's *.arena files, on stderr. */
+/* The shipped arenas' names, sorted (readdir's order is the file
+ * system's, so the message would differ between machines). */
+static int is_arena(const struct dirent *e)
+{
+    size_t n = strlen(e->d_name);
+    return n > 6 && strcmp(e->d_name + n - 6, ".arena") == 0;
+}
+
 static void list_arenas(const char *dir)
 {
-    DIR *d = opendir(dir);
-    struct dirent *e;
-    if (d == NULL) {
-        return;
+    struct dirent **list;
+    int k, n = scandir(dir, &list, is_arena, alphasort);
+    for (k = 0; k < n; k++) {
+        fprintf(stderr, " %.*s", (int)(strlen(list[k]->d_name) - 6), list[k]->d_name);
+        free(list[k]);
     }
-    while ((e = readdir(d)) != NULL) {
-        size_t n = strlen(e->d_name);
-        if (n > 6 && strcmp(e->d_name + n - 6, ".arena") == 0) {
-            fprintf(stderr, " %.*s", (int)(n - 6), e->d_name);
-        }
+    if (n >= 0) {
+        free(list);
     }
-    closedir(d);
 }
 
 int cli_data_arena(const char *cmd, const char *value, char *out, size_t len)

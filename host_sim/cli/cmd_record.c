@@ -260,6 +260,12 @@ static int parse(int argc, char **argv, record_opts_t *o, gnp_learning_t *learn)
         fprintf(stderr, "gnp record: --start and --sigma need --arena\n");
         return CLI_BAD_INPUT;
     }
+    {
+        const char *inputs[] = {o->genome_path, o->arena_path};
+        if (cli_check_output("record", o->out_path, inputs, 2) != 0) {
+            return CLI_BAD_INPUT;
+        }
+    }
     *learn = implementation;
     cli_learning_apply(&o->learning, learn);
     if (o->fixed_set) {

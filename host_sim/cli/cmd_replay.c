@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "cli/cli.h"
+#include "cli/cli_args.h"
 #include "gnp_replay.h"
 #include "io/io_file.h"
 #include "io/io_genome.h"
@@ -101,6 +102,12 @@ int cmd_replay(int argc, char **argv)
         return CLI_BAD_INPUT;
     }
     trace_path = argv[first];
+    {
+        const char *inputs[] = {o.genome_path, trace_path};
+        if (cli_check_output("replay", o.out_path, inputs, 2) != 0) {
+            return CLI_BAD_INPUT;
+        }
+    }
     genome = calloc(1, sizeof *genome);
     ctl = calloc(1, sizeof *ctl);
     if (genome == NULL || ctl == NULL) {

@@ -105,7 +105,6 @@ static int on_flag(void *ctx, cli_flag_t flag, const char *value)
 /* Flags, then what they must say together; the outputs checked before any work. */
 static int parse(int argc, char **argv, run_opts_t *o)
 {
-    char err[1024];
     int first, rc;
     memset(o, 0, sizeof *o);
     o->steps = 1000;
@@ -136,15 +135,10 @@ static int parse(int argc, char **argv, run_opts_t *o)
         fprintf(stderr, "gnp run: --firmware and --reset-q exclude each other: the image's genome keeps its Q values\n");
         return CLI_BAD_INPUT;
     }
-    if (io_file_check_writable(o->out_path, err, sizeof err) != 0) {
-        fprintf(stderr, "gnp run: --output: %s\n", err);
-        return CLI_BAD_INPUT;
+    {
+        const char *inputs[] = {o->genome_path, o->arena_path, o->firmware};
+        return cli_check_output("run", o->out_path, inputs, 3) != 0 ? CLI_BAD_INPUT : CLI_CONTINUE;
     }
-    if (io_file_same(o->out_path, o->genome_path) || io_file_same(o->out_path, o->arena_path)) {
-        fprintf(stderr, "gnp run: --output %s is one of its inputs: refusing to overwrite it\n", o->out_path);
-        return CLI_BAD_INPUT;
-    }
-    return CLI_CONTINUE;
 }
 
 /* The start: --pose, else the arena's --start (default its first). */

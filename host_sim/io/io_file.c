@@ -404,11 +404,42 @@ int io_file_check_writable(const char *path, char *err, size_t err_len)
     return ok ? 0 : -1;
 }
 
+/* The directory part of path ("." for a bare name) and its last name. */
+static int split_path(const char *path, struct stat *dir, const char **base)
+{
+    const char *slash = strrchr(path, '/');
+    char *d;
+    int rc;
+    *base = slash == NULL ? path : slash + 1;
+    d = slash == NULL ? strdup(".") : (slash == path ? strdup("/") : strndup(path, (size_t)(slash - path)));
+    if (d == NULL) {
+        return -1;
+    }
+    rc = stat(d, dir);
+    free(d);
+    return rc;
+}
+
 int io_file_same(const char *a, const char *b)
 {
     struct stat sa, sb;
-    if (a == NULL || b == NULL || stat(a, &sa) != 0 || stat(b, &sb) != 0) {
+    const char *base_a, *base_b;
+    int exists_a, exists_b;
+    if (a == NULL || b == NULL) {
         return 0;
     }
-    return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+    exists_a = stat(a, &sa) == 0;
+    exists_b = stat(b, &sb) == 0;
+    if (exists_a && exists_b) {
+        return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+    }
+    if (exists_a || exists_b) {
+        return 0;
+    }
+    /* Two outputs not written yet: the same name in the same directory. */
+    if (split_path(a, &sa, &base_a) != 0 || split_path(b, &sb, &base_b) != 0) {
+        return 0;
+    }
+    return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino && strcmp(base_a, base_b) == 0 &&
+           base_a[0] != '\0';
 }

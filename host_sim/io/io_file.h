@@ -64,8 +64,10 @@ int io_file_remove_stale_temps(const char *path, char *err, size_t err_len);
 int io_file_check_writable(const char *path, char *err, size_t err_len);
 
 /* 1 when a and b name the same existing file (same device and inode,
- * whatever the spelling or links), else 0: an output that would replace
- * one of the command's own inputs is refused before anything runs. */
+ * whatever the spelling or links), or, when neither exists yet, the same
+ * name in the same directory; else 0.  An output that would replace one of
+ * the command's own inputs or another of its outputs is refused before
+ * anything runs. */
 int io_file_same(const char *a, const char *b);
 
 #endif /* IO_FILE_H */
