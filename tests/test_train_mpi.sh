@@ -56,6 +56,14 @@ for how in mpi2 single; do
     same_run "$dir/one" "$dir/r$how" "3 ranks then $how"
 done
 
+# The processes whose command line matches the regular expression $1, from
+# /proc (pgrep is procps, which a minimal Debian does not have).
+pids_of() {
+    for d in /proc/[0-9]*; do
+        tr '\0' ' ' <"$d/cmdline" 2>/dev/null | grep -q -e "$1" && echo "${d#/proc/}"
+    done
+}
+
 # A worker dies: kill -9 rank 1 once a checkpoint exists.
 long="--preset tiny --quiet --threads 1 --generations 60 --set episode.steps=1000 --set run.checkpoint_every=3"
 # shellcheck disable=SC2086
@@ -68,7 +76,7 @@ i=0
 while [ -z "$victim" ]; do
     if [ -f "$dir/killed/checkpoint.bin" ] && [ "$(wc -l <"$dir/killed/log.csv")" -ge 8 ]; then
         # This run's rank 1: its environment says so.
-        for p in $(pgrep -f "gnp train .*$dir/killed"); do
+        for p in $(pids_of "gnp train .*$dir/killed"); do
             if tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | grep -qx OMPI_COMM_WORLD_RANK=1; then
                 victim=$p
             fi
@@ -107,7 +115,7 @@ rank0=
 i=0
 while [ -z "$rank0" ]; do
     if [ -f "$dir/stopped/checkpoint.bin" ]; then
-        for p in $(pgrep -f "gnp train .*$dir/stopped"); do
+        for p in $(pids_of "gnp train .*$dir/stopped"); do
             if tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | grep -qx OMPI_COMM_WORLD_RANK=0; then
                 rank0=$p
             fi
