@@ -56,12 +56,10 @@ for how in mpi2 single; do
     same_run "$dir/one" "$dir/r$how" "3 ranks then $how"
 done
 
-# The processes whose command line matches the regular expression $1, from
-# /proc (pgrep is procps, which a minimal Debian does not have).
-pids_of() {
-    for d in /proc/[0-9]*; do
-        tr '\0' ' ' <"$d/cmdline" 2>/dev/null | grep -q -e "$1" && echo "${d#/proc/}"
-    done
+# The processes with an argument exactly $1, from /proc in one grep (pgrep
+# is procps, which a minimal Debian does not have).
+pids_with_arg() {
+    grep -l -a -z -x -F -e "$1" /proc/[0-9]*/cmdline 2>/dev/null | sed 's|^/proc/\([0-9]*\)/cmdline$|\1|'
 }
 
 # A worker dies: kill -9 rank 1 once a checkpoint exists.
@@ -76,8 +74,8 @@ i=0
 while [ -z "$victim" ]; do
     if [ -f "$dir/killed/checkpoint.bin" ] && [ "$(wc -l <"$dir/killed/log.csv")" -ge 8 ]; then
         # This run's rank 1: its environment says so.
-        for p in $(pids_of "gnp train .*$dir/killed"); do
-            if tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | grep -qx OMPI_COMM_WORLD_RANK=1; then
+        for p in $(pids_with_arg "$dir/killed"); do
+            if tr '\0' '\n' 2>/dev/null <"/proc/$p/environ" | grep -qx OMPI_COMM_WORLD_RANK=1; then
                 victim=$p
             fi
         done
@@ -115,8 +113,8 @@ rank0=
 i=0
 while [ -z "$rank0" ]; do
     if [ -f "$dir/stopped/checkpoint.bin" ]; then
-        for p in $(pids_of "gnp train .*$dir/stopped"); do
-            if tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | grep -qx OMPI_COMM_WORLD_RANK=0; then
+        for p in $(pids_with_arg "$dir/stopped"); do
+            if tr '\0' '\n' 2>/dev/null <"/proc/$p/environ" | grep -qx OMPI_COMM_WORLD_RANK=0; then
                 rank0=$p
             fi
         done
