@@ -62,6 +62,28 @@ pids_with_arg() {
     grep -l -a -z -x -F -e "$1" /proc/[0-9]*/cmdline 2>/dev/null | sed 's|^/proc/\([0-9]*\)/cmdline$|\1|'
 }
 
+# find_rank RUN R: the pid of rank R of the run writing into $dir/RUN, once
+# it has a checkpoint and 8 rows of log; the launcher's pid is $launcher.
+find_rank() {
+    found=
+    i=0
+    while [ -z "$found" ]; do
+        if [ -f "$dir/$1/checkpoint.bin" ] && [ "$(wc -l <"$dir/$1/log.csv")" -ge 8 ]; then
+            # This run's rank R: its environment says so.
+            for p in $(pids_with_arg "$dir/$1"); do
+                if tr '\0' '\n' 2>/dev/null <"/proc/$p/environ" | grep -qx "OMPI_COMM_WORLD_RANK=$2"; then
+                    found=$p
+                fi
+            done
+        fi
+        i=$((i + 1))
+        [ $i -lt 3000 ] || { kill "$launcher"; fail "$1: no checkpoint and rank $2 after 30 s"; }
+        kill -0 $launcher 2>/dev/null || fail "$1: the 3-rank run ended before rank $2 was found"
+        sleep 0.01
+    done
+    echo "$found"
+}
+
 # A worker dies: kill -9 rank 1 once a checkpoint exists.
 long="--preset tiny --quiet --threads 1 --generations 60 --set episode.steps=1000 --set run.checkpoint_every=3"
 # shellcheck disable=SC2086
@@ -69,22 +91,7 @@ $gnp train $long --run "$dir/whole" >/dev/null || fail "the long single-process 
 # shellcheck disable=SC2086
 mpi 3 $long --run "$dir/killed" >/dev/null 2>"$dir/killed.err" &
 launcher=$!
-victim=
-i=0
-while [ -z "$victim" ]; do
-    if [ -f "$dir/killed/checkpoint.bin" ] && [ "$(wc -l <"$dir/killed/log.csv")" -ge 8 ]; then
-        # This run's rank 1: its environment says so.
-        for p in $(pids_with_arg "$dir/killed"); do
-            if tr '\0' '\n' 2>/dev/null <"/proc/$p/environ" | grep -qx OMPI_COMM_WORLD_RANK=1; then
-                victim=$p
-            fi
-        done
-    fi
-    i=$((i + 1))
-    [ $i -lt 3000 ] || { kill "$launcher"; fail "no checkpoint and rank 1 after 30 s"; }
-    kill -0 $launcher 2>/dev/null || fail "the 3-rank run ended before rank 1 could be killed"
-    sleep 0.01
-done
+victim=$(find_rank killed 1) || exit 1
 kill -9 "$victim"
 wait $launcher
 rc=$?
@@ -103,27 +110,33 @@ cut -d, -f1-5 "$dir/whole/log.csv" >"$dir/w.csv"
 cmp -s "$dir/k.csv" "$dir/w.csv" || fail "resumed after the lost rank: log.csv differs"
 cmp -s "$dir/whole/best.json" "$dir/killed/best.json" || fail "resumed after the lost rank: best.json differs"
 
+# A worker stops answering (SIGSTOP: alive, silent): rank 0 gives up after
+# GNP_MPI_TIMEOUT seconds (or 10 x its longest batch), names the rank, and
+# the log is a prefix of the right run's, as for a dead rank.
+# shellcheck disable=SC2086
+GNP_MPI_TIMEOUT=2 mpi 3 $long --run "$dir/hung" >/dev/null 2>"$dir/hung.err" &
+launcher=$!
+victim=$(find_rank hung 1) || exit 1
+kill -STOP "$victim"
+wait $launcher
+rc=$?
+kill -9 "$victim" 2>/dev/null
+[ $rc -ne 0 ] || fail "the run went on with rank 1 stopped"
+grep -q "rank 1 (.*): no answer in [0-9]* s .*stopped or hung" "$dir/hung.err" ||
+    { cat "$dir/hung.err" >&2; fail "a stopped rank 1 is not named as such"; }
+rows=$(($(wc -l <"$dir/hung/log.csv") - 1))
+cut -d, -f1-5 "$dir/hung/log.csv" >"$dir/k.csv"
+cut -d, -f1-5 "$dir/whole/log.csv" | head -n "$((rows + 1))" >"$dir/w.csv"
+cmp -s "$dir/k.csv" "$dir/w.csv" || fail "the hung run's log is not a prefix of the right run's"
+cut -d, -f1-5 "$dir/whole/log.csv" >"$dir/w.csv"
+
 # SIGTERM to rank 0 alone (the workers live on): it stops at the next
 # generation boundary with a checkpoint and exit status 130, as one process
 # does, and the run resumes (on one process) to the right run.
 # shellcheck disable=SC2086
 mpi 3 $long --run "$dir/stopped" >/dev/null 2>"$dir/stopped.err" &
 launcher=$!
-rank0=
-i=0
-while [ -z "$rank0" ]; do
-    if [ -f "$dir/stopped/checkpoint.bin" ]; then
-        for p in $(pids_with_arg "$dir/stopped"); do
-            if tr '\0' '\n' 2>/dev/null <"/proc/$p/environ" | grep -qx OMPI_COMM_WORLD_RANK=0; then
-                rank0=$p
-            fi
-        done
-    fi
-    i=$((i + 1))
-    [ $i -lt 3000 ] || { kill "$launcher"; fail "no checkpoint and rank 0 after 30 s"; }
-    kill -0 $launcher 2>/dev/null || fail "the 3-rank run ended before rank 0 could be stopped"
-    sleep 0.01
-done
+rank0=$(find_rank stopped 0) || exit 1
 kill -TERM "$rank0"
 wait $launcher
 rc=$?
@@ -134,5 +147,5 @@ $gnp train --resume --quiet --threads 1 --run "$dir/stopped" >/dev/null 2>"$dir/
 cut -d, -f1-5 "$dir/stopped/log.csv" >"$dir/k.csv"
 cmp -s "$dir/k.csv" "$dir/w.csv" && cmp -s "$dir/whole/best.json" "$dir/stopped/best.json" ||
     fail "the stopped and resumed run is not the uninterrupted run"
-echo "test_train_mpi: ok (1-3 ranks x 1-2 threads identical; rank 1 killed after $rows of 60 generations;" \
+echo "test_train_mpi: ok (1-3 ranks x 1-2 threads identical; rank 1 killed, rank 1 stopped and given up on;" \
     "rank 0 stopped by SIGTERM and resumed)"

@@ -302,10 +302,16 @@ void cli_help_man(const cli_spec_t *const *specs, size_t n, FILE *out)
     roff(out, CLI_DATA_HELP);
     fputs(".SH ENVIRONMENT\n.TP\n.B GNP_DATA_DIR\n", out);
     roff(out, "the data directory, instead of the one gnp finds by itself (FILES).");
+    fputs(".TP\n.B GNP_MPI_TIMEOUT\n", out);
+    roff(out, "under mpirun: seconds rank 0 waits for a worker's answer before it stops the run naming "
+              "that rank (default 600, or ten times the longest batch so far if longer; 0 waits for "
+              "ever).");
     fputs(".SH EXIT STATUS\n", out);
     roff(out, "0 done; 1 the work failed (an I/O error, out of memory); 2 bad input (a flag, a "
               "configuration, genome or arena file, a run directory in the way): a message on standard "
-              "error names the file, line, field or flag, and nothing is overwritten.");
+              "error names the file, line, field or flag, and nothing is overwritten; 130 gnp train "
+              "interrupted by SIGINT or SIGTERM, a checkpoint written. Every kind of bad input: "
+              "docs/errors.md.");
     fputs(".SH SEE ALSO\n", out);
     roff(out, "The project's documentation, installed with it or in its source tree: docs/cli.md (this "
               "program), docs/install.md, docs/training.md, docs/simulator.md, docs/experiments.md, "

@@ -16,6 +16,8 @@
 enum { TAG_SETUP = 1, TAG_READY, TAG_BATCH, TAG_REPLY, TAG_STOP };
 
 #define HOST_MAX 256
+#define DIST_TIMEOUT_DEFAULT_S 600.0
+#define DIST_TIMEOUT_FACTOR 10.0
 #define BUILD_MAX 256
 
 struct dist {
@@ -28,6 +30,11 @@ struct dist {
     bool broken;             /* a batch is half exchanged: only MPI_Abort ends it cleanly */
     uint32_t batch;
     dist_stats_t stats;
+    /* Rank 0 gives up on a worker that has not answered a batch within
+     * max(timeout_s, DIST_TIMEOUT_FACTOR x the longest batch so far): a
+     * stopped or hung process would otherwise hold the run for ever. */
+    double timeout_s;        /* GNP_MPI_TIMEOUT, 0 = wait for ever */
+    double longest_batch_s;
     /* rank 0's scratch, grown as batches need */
     int *owner;              /* per job */
     sim_job_t *share;        /* rank 0's own jobs */
@@ -94,6 +101,21 @@ dist_t *dist_init(const char *build, char *err, size_t err_len)
     }
     d->host[sizeof d->host - 1] = '\0';
     d->stats.ranks = (uint32_t)d->size;
+    d->timeout_s = DIST_TIMEOUT_DEFAULT_S;
+    {
+        const char *v = getenv("GNP_MPI_TIMEOUT");
+        char *end = NULL;
+        double t = v != NULL ? strtod(v, &end) : 0.0;
+        if (v != NULL && (v[0] == '\0' || *end != '\0' || !(t >= 0.0 && t <= 1e7))) {
+            snprintf(err, err_len, "GNP_MPI_TIMEOUT: '%s' is not a number of seconds in 0..1e7 (0: wait for ever)",
+                     v);
+            free(d); /* the caller exits: mpirun then stops the other ranks */
+            return NULL;
+        }
+        if (v != NULL) {
+            d->timeout_s = t;
+        }
+    }
     return d;
 }
 
@@ -123,9 +145,52 @@ static const char *who(const dist_t *d, int rank, char *buf, size_t len)
     return buf;
 }
 
-static int send_buf(dist_t *d, const dist_buf_t *b, int dest, int tag, char *err, size_t err_len)
+/* How long rank 0 waits for a worker to take a batch or answer it (0: for
+ * ever). */
+static double dist_wait_limit(const dist_t *d)
 {
-    int rc;
+    double adaptive = DIST_TIMEOUT_FACTOR * d->longest_batch_s;
+    if (d->timeout_s <= 0.0) {
+        return 0.0;
+    }
+    return adaptive > d->timeout_s ? adaptive : d->timeout_s;
+}
+
+static double deadline_after(const dist_t *d, double t0)
+{
+    double limit = dist_wait_limit(d);
+    return limit > 0.0 ? t0 + limit : 0.0;
+}
+
+/* Sleep between polls: from 10 us, doubling, to 1 ms. */
+static void nap(long *ns)
+{
+    struct timespec ts;
+    ts.tv_sec = 0;
+    ts.tv_nsec = *ns;
+    nanosleep(&ts, NULL);
+    *ns = *ns < 500000 ? *ns * 2 : 1000000;
+}
+
+static void no_answer(dist_t *d, int rank, char *err, size_t err_len)
+{
+    char name[HOST_MAX + 32];
+    snprintf(err, err_len,
+             "%s: no answer in %.0f s (the longest batch so far took %.1f s): stopped or hung? "
+             "The run stops; its last checkpoint is intact (GNP_MPI_TIMEOUT sets the limit)",
+             who(d, rank, name, sizeof name), dist_wait_limit(d), d->longest_batch_s);
+    d->broken = true; /* the worker may still answer: only an abort ends that cleanly */
+}
+
+/* Send b to dest, by the monotonic clock's deadline (0: for ever): a
+ * large message waits for its receiver, so a stopped worker would hold a
+ * blocking send for ever. */
+static int send_buf(dist_t *d, const dist_buf_t *b, int dest, int tag, double deadline, char *err,
+                    size_t err_len)
+{
+    int rc, done = 0;
+    long ns = 10000;
+    MPI_Request req;
     char name[HOST_MAX + 32];
     if (b->failed) {
         snprintf(err, err_len, "out of memory for a message to %s", who(d, dest, name, sizeof name));
@@ -136,7 +201,17 @@ static int send_buf(dist_t *d, const dist_buf_t *b, int dest, int tag, char *err
                  who(d, dest, name, sizeof name), b->len);
         return -1;
     }
-    rc = MPI_Send(b->data, (int)b->len, MPI_BYTE, dest, tag, MPI_COMM_WORLD);
+    rc = MPI_Isend(b->data, (int)b->len, MPI_BYTE, dest, tag, MPI_COMM_WORLD, &req);
+    while (rc == MPI_SUCCESS && !done) {
+        rc = MPI_Test(&req, &done, MPI_STATUS_IGNORE);
+        if (rc == MPI_SUCCESS && !done) {
+            if (deadline > 0.0 && now_s() > deadline) {
+                no_answer(d, dest, err, err_len);
+                return -1;
+            }
+            nap(&ns);
+        }
+    }
     if (rc != MPI_SUCCESS) {
         char m[MPI_MAX_ERROR_STRING];
         mpi_message(rc, m, sizeof m);
@@ -154,33 +229,40 @@ static int send_buf(dist_t *d, const dist_buf_t *b, int dest, int tag, char *err
  * threads, another job) for as long as a worker waits for rank 0's GA or
  * rank 0 for the slowest worker.  Polling with sleeps that grow from 10 us
  * to 1 ms costs at most a millisecond of latency per message. */
-static int probe_politely(int src, int tag, MPI_Status *st)
+static int probe_politely(int src, int tag, MPI_Status *st, double deadline, bool *timed_out)
 {
     long ns = 10000;
+    *timed_out = false;
     for (;;) {
         int flag = 0, rc = MPI_Iprobe(src, tag, MPI_COMM_WORLD, &flag, st);
-        struct timespec ts;
         if (rc != MPI_SUCCESS || flag) {
             return rc;
         }
-        ts.tv_sec = 0;
-        ts.tv_nsec = ns;
-        nanosleep(&ts, NULL);
-        ns = ns < 500000 ? ns * 2 : 1000000;
+        if (deadline > 0.0 && now_s() > deadline) {
+            *timed_out = true;
+            return MPI_SUCCESS;
+        }
+        nap(&ns);
     }
 }
 
 /* Receive one message from src with tag (MPI_ANY_TAG: any; *tag_out gets
- * it) into a new buffer.  0, or -1 with err. */
+ * it) into a new buffer, waiting until the monotonic clock's deadline (0:
+ * for ever).  0, or -1 with err. */
 static int recv_msg(dist_t *d, int src, int tag, int *tag_out, unsigned char **data, size_t *len,
-                    char *err, size_t err_len)
+                    double deadline, char *err, size_t err_len)
 {
     MPI_Status st;
     int count = 0, rc;
+    bool timed_out;
     char name[HOST_MAX + 32];
     *data = NULL;
     *len = 0;
-    rc = probe_politely(src, tag, &st);
+    rc = probe_politely(src, tag, &st, deadline, &timed_out);
+    if (rc == MPI_SUCCESS && timed_out) {
+        no_answer(d, src, err, err_len);
+        return -1;
+    }
     if (rc == MPI_SUCCESS) {
         rc = MPI_Get_count(&st, MPI_BYTE, &count);
     }
@@ -248,6 +330,7 @@ int dist_start(dist_t *d, const sim_arena_t *arena, sim_ir_model_t ir, unsigned 
 {
     dist_buf_t b = {0};
     int r;
+    double t0 = now_s();
     char name[HOST_MAX + 32];
     d->threads = calloc((size_t)d->size, sizeof *d->threads);
     d->hosts = calloc((size_t)d->size, sizeof *d->hosts);
@@ -265,7 +348,7 @@ int dist_start(dist_t *d, const sim_arena_t *arena, sim_ir_model_t ir, unsigned 
     dist_put_arena(&b, arena);
     d->broken = true; /* until every answer is in */
     for (r = 1; r < d->size; r++) {
-        if (send_buf(d, &b, r, TAG_SETUP, err, err_len) != 0) {
+        if (send_buf(d, &b, r, TAG_SETUP, deadline_after(d, t0), err, err_len) != 0) {
             dist_buf_free(&b);
             return -1;
         }
@@ -278,7 +361,7 @@ int dist_start(dist_t *d, const sim_arena_t *arena, sim_ir_model_t ir, unsigned 
         dist_reader_t rd;
         uint32_t magic, status, threads;
         char host[HOST_MAX], message[DIST_STR_MAX + 1];
-        if (recv_msg(d, r, TAG_READY, NULL, &data, &len, err, err_len) != 0) {
+        if (recv_msg(d, r, TAG_READY, NULL, &data, &len, deadline_after(d, t0), err, err_len) != 0) {
             return -1;
         }
         rd = dist_reader(data, len);
@@ -553,7 +636,7 @@ int dist_run(dist_t *d, sim_pool_t *local, sim_job_t *jobs, gnp_genome_t *const 
         dist_buf_t b = {0};
         int rc;
         pack_batch(d, &b, r, jobs, learned, n, canary);
-        rc = send_buf(d, &b, r, TAG_BATCH, err, err_len);
+        rc = send_buf(d, &b, r, TAG_BATCH, deadline_after(d, t0), err, err_len);
         dist_buf_free(&b);
         if (rc != 0) {
             return -1;
@@ -587,7 +670,7 @@ int dist_run(dist_t *d, sim_pool_t *local, sim_job_t *jobs, gnp_genome_t *const 
         size_t len;
         double worker_s = 0.0;
         int rc;
-        if (recv_msg(d, r, TAG_REPLY, NULL, &data, &len, err, err_len) != 0) {
+        if (recv_msg(d, r, TAG_REPLY, NULL, &data, &len, deadline_after(d, t0), err, err_len) != 0) {
             return -1;
         }
         rc = unpack_reply(d, r, data, len, jobs, learned, n, canary, &worker_s, err, err_len);
@@ -605,6 +688,9 @@ int dist_run(dist_t *d, sim_pool_t *local, sim_job_t *jobs, gnp_genome_t *const 
     d->batch++;
     d->stats.batches++;
     d->stats.wall_s += now_s() - t0;
+    if (now_s() - t0 > d->longest_batch_s) {
+        d->longest_batch_s = now_s() - t0;
+    }
     d->stats.slowest_s += slowest;
     d->stats.mean_s += sum / d->size;
     return 0;
@@ -620,7 +706,7 @@ void dist_stop(dist_t *d)
     }
     d->stopped = true;
     for (r = 1; r < d->size; r++) {
-        if (send_buf(d, &b, r, TAG_STOP, err, sizeof err) != 0) {
+        if (send_buf(d, &b, r, TAG_STOP, deadline_after(d, now_s()), err, sizeof err) != 0) {
             d->broken = true;
             return;
         }
@@ -673,7 +759,7 @@ static int worker_setup(dist_t *d, worker_t *w, const unsigned char *data, size_
     dist_put_u32(&b, w->pool != NULL ? sim_pool_threads(w->pool) : 0);
     dist_put_str(&b, d->host);
     dist_put_str(&b, w->refusal);
-    rc = send_buf(d, &b, 0, TAG_READY, err, sizeof err);
+    rc = send_buf(d, &b, 0, TAG_READY, 0.0, err, sizeof err);
     dist_buf_free(&b);
     return rc;
 }
@@ -688,7 +774,7 @@ static void reply_failure(dist_t *d, uint32_t batch, const char *message)
     dist_put_f64(&b, 0.0);
     dist_put_str(&b, message);
     dist_put_u32(&b, 0);
-    send_buf(d, &b, 0, TAG_REPLY, err, sizeof err);
+    send_buf(d, &b, 0, TAG_REPLY, 0.0, err, sizeof err);
     dist_buf_free(&b);
 }
 
@@ -770,7 +856,7 @@ static int worker_batch(dist_t *d, worker_t *w, const unsigned char *data, size_
     }
     if (b.failed) {
         reply_failure(d, batch, "out of memory for the reply");
-    } else if (send_buf(d, &b, 0, TAG_REPLY, err, sizeof err) != 0) {
+    } else if (send_buf(d, &b, 0, TAG_REPLY, 0.0, err, sizeof err) != 0) {
         fprintf(stderr, "gnp train: rank %d (%s): %s\n", d->rank, d->host, err);
         rc = -1;
     }
@@ -794,7 +880,10 @@ int dist_serve(dist_t *d)
         unsigned char *data;
         size_t len;
         int tag = 0, rc;
-        if (recv_msg(d, 0, MPI_ANY_TAG, &tag, &data, &len, err, sizeof err) != 0) {
+        /* A worker waits for rank 0 for ever: rank 0's GA, checkpoints and
+         * final validation take what they take, and a hung rank 0 shows on
+         * its own progress line. */
+        if (recv_msg(d, 0, MPI_ANY_TAG, &tag, &data, &len, 0.0, err, sizeof err) != 0) {
             fprintf(stderr, "gnp train: rank %d (%s): %s\n", d->rank, d->host, err);
             break;
         }
