@@ -258,6 +258,43 @@ static void test_quantise_all(void **state)
     }
 }
 
+/* The whole-reading rounding (branch-free on SSE2) gives what
+ * sim_ir_quantise() gives at the edges: NaN, the infinities, -0, both
+ * ends, the halves, the smallest values, and noisy values near them. */
+static void test_quantise_all_edges(void **state)
+{
+    static const double edge[] = {NAN, -NAN, INFINITY, -INFINITY, -0.0, 0.0, 4.9e-324, 1e-300,
+                                  0.49999999999999994, 0.5, 0.5000000000000001, 1.5, 2.5, -0.5,
+                                  -1e300, 1022.4999999999999, 1022.5, 1022.5000000000001,
+                                  1022.9999999999999, 1023.0, 1023.0000000000001, 1023.4999999999999,
+                                  1023.5, 1024.0, 65535.5, 65536.0, 4294967296.0, 1e300};
+    const size_t n_edge = sizeof edge / sizeof edge[0];
+    sim_rng_t a, b;
+    size_t k;
+    int i;
+    (void)state;
+    sim_rng_seed(&a, 5);
+    sim_rng_seed(&b, 5);
+    for (k = 0; k < 4000; k++) {
+        double v[GNP_SENSORS];
+        uint16_t out[GNP_SENSORS], clean[GNP_SENSORS];
+        double sigma = k % 2 ? 50.0 : 0.0;
+        for (i = 0; i < GNP_SENSORS; i++) {
+            v[i] = edge[(k + (size_t)i * 7u) % n_edge];
+        }
+        sim_ir_quantise_all(v, sigma, &a, out, clean);
+        for (i = 0; i < GNP_SENSORS; i++) {
+            assert_int_equal(out[i], sim_ir_quantise(v[i], sigma, &b));
+            assert_int_equal(clean[i], sim_ir_quantise(v[i], 0.0, NULL));
+        }
+    }
+    assert_int_equal(sim_ir_quantise(-0.0, 0, NULL), 0);
+    assert_int_equal(sim_ir_quantise(0.5, 0, NULL), 1);
+    assert_int_equal(sim_ir_quantise(1022.5, 0, NULL), 1023);
+    assert_int_equal(sim_ir_quantise(INFINITY, 0, NULL), 1023);
+    assert_int_equal(sim_ir_quantise(-INFINITY, 0, NULL), 0);
+}
+
 static void test_gauss_moments(void **state)
 {
     sim_rng_t rng;
@@ -287,6 +324,7 @@ int main(void)
         cmocka_unit_test(test_side_sensor_reads_less_at_an_angle),
         cmocka_unit_test(test_quantise),
         cmocka_unit_test(test_quantise_all),
+        cmocka_unit_test(test_quantise_all_edges),
         cmocka_unit_test(test_gauss_moments),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -6,6 +6,10 @@
 
 #include "gnp/gnp_config.h"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 static const sim_ir_table_t tables[] = {
     [SIM_IR_KHEPERA1] = {4.0, 5.0, 10, {1000, 450, 275, 190, 150, 125, 110, 100, 50, 0}},
     [SIM_IR_KHEPERA2] = {8.0, 10.0, 10, {1000, 450, 275, 190, 150, 125, 110, 100, 90, 80}},
@@ -83,27 +87,50 @@ uint16_t sim_ir_quantise(double value, double sigma, sim_rng_t *rng)
     return ir_round(v);
 }
 
+/* The 8 values of a reading rounded as ir_round() does.  With SSE2 (every
+ * x86-64) two at a time and without a branch: maxpd and minpd are exactly
+ * "v > 0 ? v : 0" and "v < 1023 ? v : 1023" (a NaN first operand gives the
+ * second), and the clamped ends then truncate to 0 and 1023 as ir_round()'s
+ * early returns give them.  GCC turns the scalar selects back into
+ * branches (a quarter of the cost of a reading went to them). */
+static void round_reading(const double v[GNP_SENSORS], uint16_t out[GNP_SENSORS])
+{
+#if defined(__SSE2__) && GNP_SENSORS == 8
+    const __m128d zero = _mm_setzero_pd(), top = _mm_set1_pd((double)GNP_SENSOR_MAX), half = _mm_set1_pd(0.5);
+    __m128i q[4];
+    int k;
+    for (k = 0; k < 4; k++) {
+        __m128d x = _mm_min_pd(_mm_max_pd(_mm_loadu_pd(v + 2 * k), zero), top);
+        q[k] = _mm_cvttpd_epi32(_mm_add_pd(x, half)); /* 2 int32 in the low half */
+    }
+    _mm_storeu_si128((__m128i *)(void *)out,
+                     _mm_packs_epi32(_mm_unpacklo_epi64(q[0], q[1]), _mm_unpacklo_epi64(q[2], q[3])));
+#else
+    int i;
+    for (i = 0; i < GNP_SENSORS; i++) {
+        out[i] = ir_round(v[i]);
+    }
+#endif
+}
+
 void sim_ir_quantise_all(const double value[GNP_SENSORS], double sigma, sim_rng_t *rng,
                          uint16_t out[GNP_SENSORS], uint16_t clean[GNP_SENSORS])
 {
-    double g[GNP_SENSORS];
+    double noisy[GNP_SENSORS];
     int i;
     if (!(sigma > 0.0)) {
-        for (i = 0; i < GNP_SENSORS; i++) {
-            out[i] = ir_round(value[i]);
-        }
+        round_reading(value, out);
         if (clean != NULL) {
             memcpy(clean, out, GNP_SENSORS * sizeof out[0]);
         }
         return;
     }
-    sim_rng_gauss_fill(rng, g, GNP_SENSORS);
+    sim_rng_gauss_fill(rng, noisy, GNP_SENSORS);
     for (i = 0; i < GNP_SENSORS; i++) {
-        out[i] = ir_round(value[i] + sigma * g[i]);
+        noisy[i] = value[i] + sigma * noisy[i];
     }
+    round_reading(noisy, out);
     if (clean != NULL) {
-        for (i = 0; i < GNP_SENSORS; i++) {
-            clean[i] = ir_round(value[i]);
-        }
+        round_reading(value, clean);
     }
 }
