@@ -56,6 +56,12 @@ static b2World *build_world(const std::vector<sim_segment_t> &segments, double r
     world->SetWarmStarting(false);
     world->SetContinuousPhysics(true);
     world->SetAllowSleeping(false);
+    // No contact listener: the default one does nothing, and without one
+    // Box2D skips its PreSolve call per contact and the PostSolve report
+    // per solved contact (it tests the pointer before each).  No forces are
+    // ever applied, so they need no clearing after each step.
+    world->SetContactListener(nullptr);
+    world->SetAutoClearForces(false);
 
     b2BodyDef wall_def;
     wall_def.type = b2_staticBody;
