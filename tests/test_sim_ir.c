@@ -42,6 +42,11 @@ static void test_table_points(void **state)
     assert_true(sim_ir_response(SIM_IR_KHEPERA1, -3.0) == 1023.0);
     assert_true(sim_ir_response(SIM_IR_KHEPERA1, NAN) == 1023.0);
     assert_true(sim_ir_reach_mm(SIM_IR_KHEPERA1) == 50.0 && sim_ir_reach_mm(SIM_IR_KHEPERA2) == 100.0);
+    /* The stored reach is the table's last point, as the reads assume. */
+    for (k = 0; k < 2; k++) {
+        const sim_ir_table_t *t = sim_ir_table(k == 0 ? SIM_IR_KHEPERA1 : SIM_IR_KHEPERA2);
+        assert_true(t->reach_mm == (double)t->n * t->step_mm);
+    }
 }
 
 /* The names settings use, both ways. */

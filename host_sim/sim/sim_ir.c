@@ -11,8 +11,8 @@
 #endif
 
 static const sim_ir_table_t tables[] = {
-    [SIM_IR_KHEPERA1] = {4.0, 5.0, 10, {1000, 450, 275, 190, 150, 125, 110, 100, 50, 0}},
-    [SIM_IR_KHEPERA2] = {8.0, 10.0, 10, {1000, 450, 275, 190, 150, 125, 110, 100, 90, 80}},
+    [SIM_IR_KHEPERA1] = {4.0, 5.0, 10, 10 * 5.0, {1000, 450, 275, 190, 150, 125, 110, 100, 50, 0}},
+    [SIM_IR_KHEPERA2] = {8.0, 10.0, 10, 10 * 10.0, {1000, 450, 275, 190, 150, 125, 110, 100, 90, 80}},
 };
 
 const char *const sim_ir_model_names[] = {[SIM_IR_KHEPERA1] = "khepera1", [SIM_IR_KHEPERA2] = "khepera2", NULL};
@@ -41,8 +41,7 @@ const sim_ir_table_t *sim_ir_table(sim_ir_model_t model)
 
 double sim_ir_reach_mm(sim_ir_model_t model)
 {
-    const sim_ir_table_t *t = &tables[model];
-    return (double)t->n * t->step_mm;
+    return tables[model].reach_mm;
 }
 
 double sim_ir_response(sim_ir_model_t model, double d)
@@ -87,50 +86,59 @@ uint16_t sim_ir_quantise(double value, double sigma, sim_rng_t *rng)
     return ir_round(v);
 }
 
-/* The 8 values of a reading rounded as ir_round() does.  With SSE2 (every
- * x86-64) two at a time and without a branch: maxpd and minpd are exactly
+/* The 8 values of a reading, value[i] + sigma * g[i] (or value[i] alone
+ * when g is NULL), rounded as ir_round() does.  With SSE2 (every x86-64)
+ * two at a time and without a branch: maxpd and minpd are exactly
  * "v > 0 ? v : 0" and "v < 1023 ? v : 1023" (a NaN first operand gives the
  * second), and the clamped ends then truncate to 0 and 1023 as ir_round()'s
- * early returns give them.  GCC turns the scalar selects back into
- * branches (a quarter of the cost of a reading went to them). */
-static void round_reading(const double v[GNP_SENSORS], uint16_t out[GNP_SENSORS])
-{
+ * early returns give them; the product and the sum round as the scalar
+ * ones do.  GCC turns the scalar selects back into branches (a quarter of
+ * the cost of a reading went to them). */
 #if defined(__SSE2__) && GNP_SENSORS == 8
-    const __m128d zero = _mm_setzero_pd(), top = _mm_set1_pd((double)GNP_SENSOR_MAX), half = _mm_set1_pd(0.5);
-    __m128i q[4];
-    int k;
-    for (k = 0; k < 4; k++) {
-        __m128d x = _mm_min_pd(_mm_max_pd(_mm_loadu_pd(v + 2 * k), zero), top);
-        q[k] = _mm_cvttpd_epi32(_mm_add_pd(x, half)); /* 2 int32 in the low half */
+static inline __m128i round_pair(const double *value, const double *g, __m128d sigma)
+{
+    __m128d x = _mm_loadu_pd(value);
+    if (g != NULL) {
+        x = _mm_add_pd(x, _mm_mul_pd(sigma, _mm_loadu_pd(g)));
     }
-    _mm_storeu_si128((__m128i *)(void *)out,
-                     _mm_packs_epi32(_mm_unpacklo_epi64(q[0], q[1]), _mm_unpacklo_epi64(q[2], q[3])));
+    x = _mm_min_pd(_mm_max_pd(x, _mm_setzero_pd()), _mm_set1_pd((double)GNP_SENSOR_MAX));
+    return _mm_cvttpd_epi32(_mm_add_pd(x, _mm_set1_pd(0.5))); /* 2 int32 in the low half */
+}
+
+static inline void round_reading(const double value[GNP_SENSORS], const double *g, double sigma,
+                                 uint16_t out[GNP_SENSORS])
+{
+    const __m128d s = _mm_set1_pd(sigma);
+    __m128i q01 = _mm_unpacklo_epi64(round_pair(value, g, s), round_pair(value + 2, g == NULL ? NULL : g + 2, s));
+    __m128i q23 = _mm_unpacklo_epi64(round_pair(value + 4, g == NULL ? NULL : g + 4, s),
+                                     round_pair(value + 6, g == NULL ? NULL : g + 6, s));
+    _mm_storeu_si128((__m128i *)(void *)out, _mm_packs_epi32(q01, q23));
+}
 #else
+static void round_reading(const double value[GNP_SENSORS], const double *g, double sigma,
+                          uint16_t out[GNP_SENSORS])
+{
     int i;
     for (i = 0; i < GNP_SENSORS; i++) {
-        out[i] = ir_round(v[i]);
+        out[i] = ir_round(g != NULL ? value[i] + sigma * g[i] : value[i]);
     }
-#endif
 }
+#endif
 
 void sim_ir_quantise_all(const double value[GNP_SENSORS], double sigma, sim_rng_t *rng,
                          uint16_t out[GNP_SENSORS], uint16_t clean[GNP_SENSORS])
 {
-    double noisy[GNP_SENSORS];
-    int i;
+    double g[GNP_SENSORS];
     if (!(sigma > 0.0)) {
-        round_reading(value, out);
+        round_reading(value, NULL, 0.0, out);
         if (clean != NULL) {
             memcpy(clean, out, GNP_SENSORS * sizeof out[0]);
         }
         return;
     }
-    sim_rng_gauss_fill(rng, noisy, GNP_SENSORS);
-    for (i = 0; i < GNP_SENSORS; i++) {
-        noisy[i] = value[i] + sigma * noisy[i];
-    }
-    round_reading(noisy, out);
+    sim_rng_gauss_fill(rng, g, GNP_SENSORS);
+    round_reading(value, g, sigma, out);
     if (clean != NULL) {
-        round_reading(value, clean);
+        round_reading(value, NULL, 0.0, clean);
     }
 }

@@ -79,6 +79,7 @@ double sim_ir_response(sim_ir_model_t model, double distance_mm);
 typedef struct {
     double saturate_mm, step_mm;
     int n;
+    double reach_mm; /* n * step_mm, kept so that no read converts n */
     double value[10];
 } sim_ir_table_t;
 
@@ -94,7 +95,7 @@ static inline double sim_ir_table_response(const sim_ir_table_t *t, double d)
     if (d < t->step_mm) {
         return 1023.0 + (t->value[0] - 1023.0) * (d - t->saturate_mm) / (t->step_mm - t->saturate_mm);
     }
-    if (d > (double)t->n * t->step_mm) {
+    if (d > t->reach_mm) {
         return 0.0;
     }
     /* Divisions, not multiplications by the reciprocal: those round
