@@ -204,8 +204,10 @@ CMOCKA_LIBS := -lcmocka
 HOST_WARN       := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Werror
 HOST_SIM_CFLAGS := -std=c11 -D_POSIX_C_SOURCE=200809L $(HOST_WARN) -pthread $(FW_INC) -Ihost_sim
 CXXFLAGS_HOST   := -std=c++17 -Wall -Wextra -Wshadow -Werror $(HOST_FP) -Ihost_sim $(FW_INC)
-# The determinism test at -O0 and -O2; the arena files the simulator's tests
-# load, and the bad ones the parser must reject.
+# The determinism test at -O0 and -O2 (the -O0 build with SIM_NO_SIMD: the
+# simulator's portable code instead of its SSE2 paths, which must give the
+# same golden hash); the arena files the simulator's tests load, and the bad
+# ones the parser must reject.
 SIM_TEST_DEFS := -DSIM_ARENA_DIR='"host_sim/arenas"' -DSIM_BAD_ARENA_DIR='"tests/data/arenas"'
 SIM_DET_FLAGS := -std=c11 -D_POSIX_C_SOURCE=200809L $(HOST_WARN) -Wno-missing-prototypes -pthread \
                  $(HOST_FP) -g $(FW_INC) -Ihost_sim -Itests $(SIM_TEST_DEFS)
@@ -627,7 +629,7 @@ $(B)/test/tests/test_sim_%.o: TEST_CFLAGS += $(SIM_TEST_DEFS)
 $(B)/sim-O0/%.o: %.c | deps
 	@mkdir -p $(@D)
 	$(call msg,CC-O0,$<)
-	$(Q)$(CC) $(SIM_DET_FLAGS) -O0 $(DEPFLAGS) -c $< -o $@
+	$(Q)$(CC) $(SIM_DET_FLAGS) -O0 -DSIM_NO_SIMD $(DEPFLAGS) -c $< -o $@
 $(B)/sim-O0/%.o: %.cpp | deps
 	@mkdir -p $(@D)
 	$(call msg,CXX-O0,$<)

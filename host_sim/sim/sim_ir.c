@@ -6,8 +6,14 @@
 
 #include "gnp/gnp_config.h"
 
-#if defined(__SSE2__)
+/* SSE2 (every x86-64) for the rounding; SIM_NO_SIMD builds the portable
+ * code instead, which gives the same integers (the -O0 determinism test
+ * is built so). */
+#if defined(__SSE2__) && !defined(SIM_NO_SIMD)
+#define SIM_IR_SSE2 1
 #include <emmintrin.h>
+#else
+#define SIM_IR_SSE2 0
 #endif
 
 static const sim_ir_table_t tables[] = {
@@ -94,7 +100,7 @@ uint16_t sim_ir_quantise(double value, double sigma, sim_rng_t *rng)
  * early returns give them; the product and the sum round as the scalar
  * ones do.  GCC turns the scalar selects back into branches (a quarter of
  * the cost of a reading went to them). */
-#if defined(__SSE2__) && GNP_SENSORS == 8
+#if SIM_IR_SSE2 && GNP_SENSORS == 8
 static inline __m128i round_pair(const double *value, const double *g, __m128d sigma)
 {
     __m128d x = _mm_loadu_pd(value);

@@ -9,6 +9,16 @@
 #include "sim/sim_box2d.h"
 #include "sim/sim_ir.h"
 
+/* SSE2 (every x86-64) where it helps; SIM_NO_SIMD builds the portable
+ * code instead, which gives the same values (the -O0 determinism test is
+ * built so, and reproduces the same golden hash). */
+#if defined(__SSE2__) && !defined(SIM_NO_SIMD) && GNP_SENSORS % 2 == 0
+#define SIM_WORLD_SSE2 1
+#include <emmintrin.h>
+#else
+#define SIM_WORLD_SSE2 0
+#endif
+
 /* Box2D's disc is larger than the robot by a skin of 3 linear slops
  * (0.5 mm each at the bridge's scale), because of how Box2D 2.4.1 stops
  * things: its time of impact lets shapes overlap by 3 slops before the
@@ -519,13 +529,70 @@ static double sensor_value(const sim_world_t *w, int i, const vis_t *vis, const 
     return v;
 }
 
+/* The sensors whose fans may reach v's segment: bit i for sensor i.  Fan
+ * i's circle meets the segment's line when its centre is within fan_r[i]
+ * of it (off), and the segment itself when the centre's place along the
+ * line (along) is within fan_r[i] of the segment's ends.  With SSE2 two
+ * fans at a time with the same products and sums, so the same bits. */
+static unsigned fans_reaching(const sim_world_t *w, const vis_t *v)
+{
+    unsigned mask = 0;
+    int i;
+#if SIM_WORLD_SSE2
+    const __m128d h = _mm_set1_pd(v->h), a = _mm_set1_pd(v->a), ux = _mm_set1_pd(v->ux), uy = _mm_set1_pd(v->uy);
+    const __m128d len = _mm_set1_pd(v->s->len), sign = _mm_set1_pd(-0.0);
+    for (i = 0; i < GNP_SENSORS; i += 2) {
+        __m128d fx = _mm_loadu_pd(w->fan_x + i), fy = _mm_loadu_pd(w->fan_y + i), r = _mm_loadu_pd(w->fan_r + i);
+        __m128d off = _mm_sub_pd(_mm_add_pd(h, _mm_mul_pd(uy, fx)), _mm_mul_pd(ux, fy));
+        __m128d along = _mm_add_pd(_mm_add_pd(a, _mm_mul_pd(ux, fx)), _mm_mul_pd(uy, fy));
+        /* !(|off| > r), along >= -r, along <= len + r: the scalar tests */
+        __m128d ok = _mm_and_pd(_mm_cmpngt_pd(_mm_andnot_pd(sign, off), r),
+                                _mm_and_pd(_mm_cmpge_pd(along, _mm_xor_pd(r, sign)),
+                                           _mm_cmple_pd(along, _mm_add_pd(len, r))));
+        mask |= (unsigned)_mm_movemask_pd(ok) << i;
+    }
+#else
+    for (i = 0; i < GNP_SENSORS; i++) {
+        double r = w->fan_r[i], off, along;
+        off = v->h + v->uy * w->fan_x[i] - v->ux * w->fan_y[i];
+        if (fabs(off) > r) {
+            continue;
+        }
+        along = v->a + v->ux * w->fan_x[i] + v->uy * w->fan_y[i];
+        if (along >= -r && along <= v->s->len + r) {
+            mask |= 1u << i;
+        }
+    }
+#endif
+    return mask;
+}
+
+/* The index of the lowest bit set in m (m != 0). */
+static inline int lowest_bit(unsigned m)
+{
+#if defined(__GNUC__)
+    return __builtin_ctz(m);
+#else
+    int i = 0;
+    while ((m & 1u) == 0) {
+        m >>= 1;
+        i++;
+    }
+    return i;
+#endif
+}
+
 SIM_NOINLINE void sim_world_sense(const sim_world_t *w, double value[GNP_SENSORS])
 {
     const double ch = w->ch, sh = w->sh, reach = w->sense_reach;
     vis_t vis[SIM_ARENA_MAX_SEGMENTS];
     uint16_t sel[GNP_SENSORS][SIM_ARENA_MAX_SEGMENTS];
     uint32_t n_vis = 0, n_sel[GNP_SENSORS] = {0}, k;
+    unsigned seeing = 0;
     int i;
+    for (i = 0; i < GNP_SENSORS; i++) {
+        value[i] = 0.0; /* what a sensor whose rays meet no wall reads */
+    }
     /* The grid's lists hold for any heading and any point of a cell; keep
      * the segments that may be within sensing range of this pose. */
     for (k = 0; k < w->n_near; k++) {
@@ -539,35 +606,21 @@ SIM_NOINLINE void sim_world_sense(const sim_world_t *w, double value[GNP_SENSORS
             v->uy = ch * e->s->ty - sh * e->s->tx;
         }
     }
-    if (n_vis == 0) {
-        for (i = 0; i < GNP_SENSORS; i++) {
-            value[i] = 0.0; /* open space: nothing to cast against */
-        }
-        return;
-    }
     /* The segments each sensor's fan may reach (usually none or one): the
-     * others cannot give a hit, so the rays' result is the same.  The
-     * fans' distances to a segment's line all at once (a loop the compiler
-     * vectorises), then the along bound for those near it. */
+     * others cannot give a hit, so the rays' result is the same. */
     for (k = 0; k < n_vis; k++) {
-        const vis_t *v = &vis[k];
-        double off[GNP_SENSORS];
-        for (i = 0; i < GNP_SENSORS; i++) {
-            off[i] = v->h + v->uy * w->fan_x[i] - v->ux * w->fan_y[i];
-        }
-        for (i = 0; i < GNP_SENSORS; i++) {
-            double r = w->fan_r[i], a;
-            if (fabs(off[i]) > r) {
-                continue;
-            }
-            a = v->a + v->ux * w->fan_x[i] + v->uy * w->fan_y[i];
-            if (a >= -r && a <= v->s->len + r) {
-                sel[i][n_sel[i]++] = (uint16_t)k;
-            }
+        unsigned m = fans_reaching(w, &vis[k]);
+        seeing |= m;
+        while (m != 0) {
+            i = lowest_bit(m);
+            m &= m - 1u;
+            sel[i][n_sel[i]++] = (uint16_t)k;
         }
     }
-    for (i = 0; i < GNP_SENSORS; i++) {
-        value[i] = n_sel[i] > 0 ? sensor_value(w, i, vis, sel[i], n_sel[i]) : 0.0;
+    while (seeing != 0) {
+        i = lowest_bit(seeing);
+        seeing &= seeing - 1u;
+        value[i] = sensor_value(w, i, vis, sel[i], n_sel[i]);
     }
 }
 
