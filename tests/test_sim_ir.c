@@ -46,6 +46,8 @@ static void test_table_points(void **state)
     for (k = 0; k < 2; k++) {
         const sim_ir_table_t *t = sim_ir_table(k == 0 ? SIM_IR_KHEPERA1 : SIM_IR_KHEPERA2);
         assert_true(t->reach_mm == (double)t->n * t->step_mm);
+        assert_true(t->value[t->n] == t->value[t->n - 1]);
+        assert_true(sim_ir_table_response(t, t->reach_mm) == t->value[t->n - 1]);
     }
 }
 

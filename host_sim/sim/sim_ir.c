@@ -17,8 +17,8 @@
 #endif
 
 static const sim_ir_table_t tables[] = {
-    [SIM_IR_KHEPERA1] = {4.0, 5.0, 10, 10 * 5.0, {1000, 450, 275, 190, 150, 125, 110, 100, 50, 0}},
-    [SIM_IR_KHEPERA2] = {8.0, 10.0, 10, 10 * 10.0, {1000, 450, 275, 190, 150, 125, 110, 100, 90, 80}},
+    [SIM_IR_KHEPERA1] = {4.0, 5.0, 10, 10 * 5.0, {1000, 450, 275, 190, 150, 125, 110, 100, 50, 0, 0}},
+    [SIM_IR_KHEPERA2] = {8.0, 10.0, 10, 10 * 10.0, {1000, 450, 275, 190, 150, 125, 110, 100, 90, 80, 80}},
 };
 
 const char *const sim_ir_model_names[] = {[SIM_IR_KHEPERA1] = "khepera1", [SIM_IR_KHEPERA2] = "khepera2", NULL};

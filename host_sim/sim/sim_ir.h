@@ -79,8 +79,8 @@ double sim_ir_response(sim_ir_model_t model, double distance_mm);
 typedef struct {
     double saturate_mm, step_mm;
     int n;
-    double reach_mm; /* n * step_mm, kept so that no read converts n */
-    double value[10];
+    double reach_mm;  /* n * step_mm, kept so that no read converts n */
+    double value[11]; /* value[n] = value[n - 1]: d = reach reads it */
 } sim_ir_table_t;
 
 const sim_ir_table_t *sim_ir_table(sim_ir_model_t model);
@@ -100,12 +100,11 @@ static inline double sim_ir_table_response(const sim_ir_table_t *t, double d)
     }
     /* Divisions, not multiplications by the reciprocal: those round
      * differently, and the values must stay the ones every result was
-     * made with. */
+     * made with.  d <= reach = n step gives f <= n (the division rounds
+     * monotonically and n step / step is n), and at f = n the padding
+     * entry reads value[n - 1] + 0 * 0, the last point. */
     f = d / t->step_mm;
     i = (int)f; /* 1 .. n */
-    if (i >= t->n) {
-        return t->value[t->n - 1];
-    }
     f -= (double)i;
     return t->value[i - 1] + (t->value[i] - t->value[i - 1]) * f;
 }
