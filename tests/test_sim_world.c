@@ -141,6 +141,57 @@ static void test_free_path_equals_box2d(void **state)
     sim_world_destroy(slow);
 }
 
+/* Box2D's time of impact is left off where it cannot act (no wall touched
+ * at the start, every approached one farther than its reach along the
+ * chord): the same trajectories as with it on in every step that
+ * approaches an untouched wall, bit for bit, in both arenas, and the rule
+ * really left it off in some steps. */
+static void test_time_of_impact_off_changes_nothing(void **state)
+{
+    test_rng_t rng = {7};
+    uint64_t toi_default = 0, toi_forced = 0, box2d = 0;
+    int a, ep;
+    (void)state;
+    for (a = 0; a < 2; a++) {
+        sim_world_t *lean = sim_world_create(&arenas[a], SIM_IR_DEFAULT);
+        sim_world_t *full = sim_world_create(&arenas[a], SIM_IR_DEFAULT);
+        assert_non_null(lean);
+        assert_non_null(full);
+        sim_world_force_toi(full, true);
+        for (ep = 0; ep < 20; ep++) {
+            int t, left = 0, right = 0, hold = 0;
+            sim_pose_t start = arenas[a].start[(unsigned)ep % arenas[a].n_starts].pose;
+            assert_int_equal(sim_world_reset(lean, start), 0);
+            assert_int_equal(sim_world_reset(full, start), 0);
+            for (t = 0; t < 500; t++) {
+                sim_pose_t p, q;
+                if (hold-- <= 0) {
+                    left = test_rng_int(&rng, -10, 10);
+                    right = test_rng_int(&rng, -10, 10);
+                    hold = test_rng_int(&rng, 1, 30);
+                }
+                sim_world_step(lean, (gnp_wheels_t){.right = (int8_t)right, .left = (int8_t)left});
+                sim_world_step(full, (gnp_wheels_t){.right = (int8_t)right, .left = (int8_t)left});
+                p = sim_world_pose(lean);
+                q = sim_world_pose(full);
+                if (memcmp(&p, &q, sizeof p) != 0) {
+                    fail_msg("arena %d episode %d step %d: (%.9f, %.9f) without the time of impact, "
+                             "(%.9f, %.9f) with it", a, ep, t, p.x, p.y, q.x, q.y);
+                }
+            }
+            toi_default += sim_world_stats(lean).toi_steps;
+            toi_forced += sim_world_stats(full).toi_steps;
+            box2d += sim_world_stats(full).box2d_steps;
+            assert_true(sim_world_stats(lean).box2d_steps == sim_world_stats(full).box2d_steps);
+        }
+        sim_world_destroy(lean);
+        sim_world_destroy(full);
+    }
+    print_message("time of impact in %llu of %llu Box2D steps (%llu when forced)\n",
+                  (unsigned long long)toi_default, (unsigned long long)box2d, (unsigned long long)toi_forced);
+    assert_true(toi_default > 0 && toi_default < toi_forced);
+}
+
 /* The sensors as the model defines them (sim_ir.h), with no culling: every
  * ray against every wall of the arena, in the arena's order, with the
  * arithmetic of sim_world.c.  Culling walls a sensor cannot see must not
@@ -282,6 +333,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_never_inside_a_wall),
         cmocka_unit_test(test_free_path_equals_box2d),
+        cmocka_unit_test(test_time_of_impact_off_changes_nothing),
         cmocka_unit_test(test_reset_forgets_history),
         cmocka_unit_test(test_sense_equals_brute_force),
     };

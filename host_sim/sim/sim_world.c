@@ -37,6 +37,14 @@
 #define GRID_MARGIN_MM 1.0
 /* An approach shorter than this changes nothing Box2D would report. */
 #define APPROACH_IGNORED_MM 1.0e-4
+/* Box2D's time of impact (b2TimeOfImpact) stops a sweep where the shapes'
+ * distance reaches its target, the radii less 3 slops, to within a
+ * quarter slop: no centre farther than this from a wall is ever stopped
+ * (0.1 mm over, for Box2D's float positions). */
+#define TOI_REACH_MM (BOX2D_RADIUS_MM - 3.0 * BOX2D_SLOP_MM + 0.25 * BOX2D_SLOP_MM + 0.1)
+/* Box2D sees a wall touched (a contact point) at its disc's radius, in
+ * float: this much over covers the rounding. */
+#define BOX2D_FLOAT_SLACK_MM 0.05
 
 /* Out of line, so that make bench can count what the function owns. */
 #if defined(__GNUC__)
@@ -104,7 +112,7 @@ struct sim_world {
     uint32_t n_near;
     near_t near[SIM_ARENA_MAX_SEGMENTS];
     sim_world_stats_t stats;
-    bool force_box2d;
+    bool force_box2d, force_toi;
 };
 
 static double seg_point_distance(const seg_t *s, double x, double y)
@@ -383,12 +391,21 @@ sim_pose_t sim_world_pose(const sim_world_t *w)
  * the disc already rests on needs no contact solve: Box2D's velocity
  * constraint only stops approach.  The time of impact is needed when a wall
  * the chord approaches is not touched at the start: no contact holds it off
- * within the step, so without it the disc would end inside that wall. */
+ * within the step, so without it the disc would end inside that wall.
+ *
+ * Box2D's time of impact only acts when the disc's centre comes within
+ * TOI_REACH_MM of a wall along the sweep from the start to where the
+ * discrete solve put it; otherwise it finds nothing and changes nothing.
+ * When no wall is touched at the start the discrete solve has no contact
+ * and puts the disc at the chord's end, so a chord that stays farther than
+ * TOI_REACH_MM from every wall it approaches needs no time of impact: the
+ * same step, computed without it. */
 static int needs_box2d(const sim_world_t *w, double px, double py, double qx, double qy, double len)
 {
     const double touch = BOX2D_RADIUS_MM + SIM_WORLD_CLEARANCE_MM;
     uint32_t k;
     int need = 0;
+    bool touched = false, approached = false; /* approached: an untouched wall, beyond TOI_REACH_MM */
     /* p is the pose that locate() saw: its near list and line frames. */
     for (k = 0; k < w->n_near; k++) {
         const near_t *e = &w->near[k];
@@ -403,13 +420,22 @@ static int needs_box2d(const sim_world_t *w, double px, double py, double qx, do
         if (d0 > touch + len) {
             continue;
         }
+        if (d0 <= BOX2D_RADIUS_MM + BOX2D_FLOAT_SLACK_MM) {
+            if (approached) {
+                return 2;
+            }
+            touched = true;
+        }
         if (d0 < BOX2D_RADIUS_MM - BOX2D_SLOP_MM - BOX2D_PUSH_IGNORED_MM) {
-            need = need > 1 ? need : 1;
+            need = 1;
         }
         dmin = swept_distance(s, px, py, qx, qy);
         if (dmin < touch && dmin < d0 - APPROACH_IGNORED_MM) {
             if (d0 > BOX2D_RADIUS_MM) {
-                return 2;
+                if (touched || dmin < TOI_REACH_MM || w->force_toi) {
+                    return 2;
+                }
+                approached = true;
             }
             need = 1;
         }
@@ -434,6 +460,7 @@ bool sim_world_step(sim_world_t *w, gnp_wheels_t wheels)
     if (need > 0 || w->force_box2d) {
         double bx, by;
         w->stats.box2d_steps++;
+        w->stats.toi_steps += need == 2;
         sim_b2_move(w->b2, x, y, tx - x, ty - y, SIM_STEP_S, need == 2, &bx, &by);
         if (fabs(bx - tx) > SIM_WORLD_FREE_TOL_MM || fabs(by - ty) > SIM_WORLD_FREE_TOL_MM) {
             tx = bx;
@@ -641,4 +668,9 @@ sim_world_stats_t sim_world_stats(const sim_world_t *w)
 void sim_world_force_box2d(sim_world_t *w, bool on)
 {
     w->force_box2d = on;
+}
+
+void sim_world_force_toi(sim_world_t *w, bool on)
+{
+    w->force_toi = on;
 }

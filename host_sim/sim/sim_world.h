@@ -56,6 +56,7 @@ typedef struct {
     uint64_t steps;        /* robot steps */
     uint64_t box2d_steps;  /* steps that went through Box2D */
     uint64_t contact_steps; /* steps where a wall changed the motion */
+    uint64_t toi_steps;    /* Box2D steps with its time of impact on */
 } sim_world_stats_t;
 
 /* A world of arena whose robot's IR sensors respond as ir (sim_ir.h).
@@ -91,5 +92,11 @@ sim_world_stats_t sim_world_stats(const sim_world_t *world);
 /* Test hook: when on, every step goes through Box2D (to check that both
  * paths give the same trajectory).  Off after create; kept across resets. */
 void sim_world_force_box2d(sim_world_t *world, bool on);
+
+/* Test hook: when on, Box2D's time of impact is on in every step that
+ * approaches a wall not touched at the start, also where it provably
+ * cannot act (to check that leaving it off there changes nothing).  Off
+ * after create; kept across resets. */
+void sim_world_force_toi(sim_world_t *world, bool on);
 
 #endif /* SIM_WORLD_H */
