@@ -99,6 +99,33 @@ static void test_never_inside_a_wall(void **state)
     assert_true(worst < SIM_ROBOT_RADIUS_MM + 1.01);
 }
 
+/* Two worlds driven alike from start for n steps, with speeds held for a
+ * random number of steps: fails at the first step where their poses differ
+ * in any bit (a names the first world's way, b the second's). */
+static void drive_alike(sim_world_t *wa, sim_world_t *wb, sim_pose_t start, int n, test_rng_t *rng,
+                        const char *a, const char *b, int episode)
+{
+    int t, left = 0, right = 0, hold = 0;
+    assert_int_equal(sim_world_reset(wa, start), 0);
+    assert_int_equal(sim_world_reset(wb, start), 0);
+    for (t = 0; t < n; t++) {
+        sim_pose_t p, q;
+        if (hold-- <= 0) {
+            left = test_rng_int(rng, -10, 10);
+            right = test_rng_int(rng, -10, 10);
+            hold = test_rng_int(rng, 1, 30);
+        }
+        sim_world_step(wa, (gnp_wheels_t){.right = (int8_t)right, .left = (int8_t)left});
+        sim_world_step(wb, (gnp_wheels_t){.right = (int8_t)right, .left = (int8_t)left});
+        p = sim_world_pose(wa);
+        q = sim_world_pose(wb);
+        if (memcmp(&p, &q, sizeof p) != 0) {
+            fail_msg("episode %d step %d: %s (%.9f, %.9f), %s (%.9f, %.9f)", episode, t, a, p.x, p.y, b, q.x,
+                     q.y);
+        }
+    }
+}
+
 /* Forcing every step through Box2D gives the same trajectory, bit for bit,
  * in these episodes: the free path is an optimisation, not a different
  * model.  (Not in every step of every episode: by corners Box2D's result
@@ -114,26 +141,8 @@ static void test_free_path_equals_box2d(void **state)
     assert_non_null(slow);
     sim_world_force_box2d(slow, true);
     for (ep = 0; ep < 10; ep++) {
-        int t, left = 0, right = 0, hold = 0;
-        sim_pose_t start = arenas[0].start[(unsigned)ep % arenas[0].n_starts].pose;
-        assert_int_equal(sim_world_reset(fast, start), 0);
-        assert_int_equal(sim_world_reset(slow, start), 0);
-        for (t = 0; t < 400; t++) {
-            sim_pose_t a, b;
-            if (hold-- <= 0) {
-                left = test_rng_int(&rng, -10, 10);
-                right = test_rng_int(&rng, -10, 10);
-                hold = test_rng_int(&rng, 1, 30);
-            }
-            sim_world_step(fast, (gnp_wheels_t){.right = (int8_t)right, .left = (int8_t)left});
-            sim_world_step(slow, (gnp_wheels_t){.right = (int8_t)right, .left = (int8_t)left});
-            a = sim_world_pose(fast);
-            b = sim_world_pose(slow);
-            if (memcmp(&a, &b, sizeof a) != 0) {
-                fail_msg("episode %d step %d: free path (%.9f, %.9f), Box2D (%.9f, %.9f)", ep, t, a.x,
-                         a.y, b.x, b.y);
-            }
-        }
+        drive_alike(fast, slow, arenas[0].start[(unsigned)ep % arenas[0].n_starts].pose, 400, &rng, "free path",
+                    "Box2D", ep);
     }
     assert_true(sim_world_stats(slow).box2d_steps == 400);
     assert_true(sim_world_stats(fast).box2d_steps < 400);
@@ -159,26 +168,8 @@ static void test_time_of_impact_off_changes_nothing(void **state)
         assert_non_null(full);
         sim_world_force_toi(full, true);
         for (ep = 0; ep < 20; ep++) {
-            int t, left = 0, right = 0, hold = 0;
-            sim_pose_t start = arenas[a].start[(unsigned)ep % arenas[a].n_starts].pose;
-            assert_int_equal(sim_world_reset(lean, start), 0);
-            assert_int_equal(sim_world_reset(full, start), 0);
-            for (t = 0; t < 500; t++) {
-                sim_pose_t p, q;
-                if (hold-- <= 0) {
-                    left = test_rng_int(&rng, -10, 10);
-                    right = test_rng_int(&rng, -10, 10);
-                    hold = test_rng_int(&rng, 1, 30);
-                }
-                sim_world_step(lean, (gnp_wheels_t){.right = (int8_t)right, .left = (int8_t)left});
-                sim_world_step(full, (gnp_wheels_t){.right = (int8_t)right, .left = (int8_t)left});
-                p = sim_world_pose(lean);
-                q = sim_world_pose(full);
-                if (memcmp(&p, &q, sizeof p) != 0) {
-                    fail_msg("arena %d episode %d step %d: (%.9f, %.9f) without the time of impact, "
-                             "(%.9f, %.9f) with it", a, ep, t, p.x, p.y, q.x, q.y);
-                }
-            }
+            drive_alike(lean, full, arenas[a].start[(unsigned)ep % arenas[a].n_starts].pose, 500, &rng,
+                        "without the time of impact", "with it", ep);
             toi_default += sim_world_stats(lean).toi_steps;
             toi_forced += sim_world_stats(full).toi_steps;
             box2d += sim_world_stats(full).box2d_steps;
