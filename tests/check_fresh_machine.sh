@@ -21,9 +21,9 @@
 #   targets  make check-targets in the chroot: every target of make help
 #            from a clean tree, on the fresh machine
 # Each stage's output is in $FRESH_ROOT/logs/<stage>.log; a failing stage
-# prints its last lines.  The chroot has /proc, /dev, /dev/pts and /sys
-# bind-mounted only while a stage runs there, and a trap unmounts them
-# whatever happens.  The unpacked root is removed after a passing run and
+# prints its last lines.  The chroot is a mount point and has /proc, /dev,
+# /dev/pts and /sys (with its submounts) bind-mounted only while a stage
+# runs there, and a trap unmounts them whatever happens.  The unpacked root is removed after a passing run and
 # kept after a failing one, to look into.
 #
 # Settings (the Makefile passes them): FRESH_ROOT (the cache), FRESH_SUITE,
@@ -51,16 +51,31 @@ root=$FRESH_ROOT/root
 t0=$(date +%s)
 
 # ---- mounts ------------------------------------------------------------------
+# The root itself is bind-mounted on itself, so that "/" in the chroot is a
+# mount point as on a machine (ip netns add makes / a slave mount, which
+# needs one), and made private so that nothing mounted in it reaches the
+# host.  /sys comes with its submounts (Slurm's slurmd needs
+# /sys/fs/cgroup).  Every mount is made a slave, recursively: unmounting it
+# can never unmount anything of the host's, whatever the host's propagation.
 MOUNTS="proc dev dev/pts sys"
 mounted() { grep -q " $1 " /proc/mounts; }
-unmount_all() { # DIR: unmount whatever this script mounted under DIR
-    for m in sys dev/pts dev proc; do
-        if mounted "$1/$m"; then umount "$1/$m" 2>/dev/null || umount -l "$1/$m"; fi
+unmount_all() { # DIR: unmount whatever this script mounted under DIR, and DIR
+    if mounted "$1"; then
+        umount -R "$1" 2>/dev/null || umount -R -l "$1"
+    fi
+    # And what a test left mounted there (ip netns add mounts run/netns),
+    # deepest first.
+    for m in $(awk -v d="$1/" 'index($2, d) == 1 {print $2}' /proc/mounts | sort -r); do
+        umount -l "$m"
     done
 }
 mount_all() { # DIR
+    mount --bind "$1" "$1" && mount --make-private "$1" || { echo "cannot bind-mount $1 on itself"; return 1; }
     for m in $MOUNTS; do
-        mkdir -p "$1/$m" && mount --bind "/$m" "$1/$m" || { echo "cannot bind-mount /$m on $1/$m"; return 1; }
+        how=--bind
+        [ "$m" != sys ] || how=--rbind
+        mkdir -p "$1/$m" && mount $how "/$m" "$1/$m" && mount --make-rslave "$1/$m" ||
+            { echo "cannot bind-mount /$m on $1/$m"; return 1; }
     done
 }
 # Remove a root only with nothing mounted in it, and never across a mount.
