@@ -21,9 +21,10 @@
 #   targets  make check-targets in the chroot: every target of make help
 #            from a clean tree, on the fresh machine
 # Each stage's output is in $FRESH_ROOT/logs/<stage>.log; a failing stage
-# prints its last lines.  The chroot is a mount point and has /proc, /dev,
-# /dev/pts and /sys (with its submounts) bind-mounted only while a stage
-# runs there, and a trap unmounts them whatever happens.  The unpacked root is removed after a passing run and
+# prints its last lines.  The chroot is a mount point and has /proc and /sys
+# (with its submounts) bind-mounted and a /dev of its own only while a stage
+# runs there, and a trap unmounts them whatever happens; a stage that turns
+# the chroot's /dev/null into a file fails.  The unpacked root is removed after a passing run and
 # kept after a failing one, to look into.
 #
 # Settings (the Makefile passes them): FRESH_ROOT (the cache), FRESH_SUITE,
@@ -57,7 +58,7 @@ t0=$(date +%s)
 # host.  /sys comes with its submounts (Slurm's slurmd needs
 # /sys/fs/cgroup).  Every mount is made a slave, recursively: unmounting it
 # can never unmount anything of the host's, whatever the host's propagation.
-MOUNTS="proc dev dev/pts sys"
+MOUNTS="proc sys"
 mounted() { grep -q " $1 " /proc/mounts; }
 unmount_all() { # DIR: unmount whatever this script mounted under DIR, and DIR
     if mounted "$1"; then
@@ -69,6 +70,28 @@ unmount_all() { # DIR: unmount whatever this script mounted under DIR, and DIR
         umount -l "$m"
     done
 }
+# /dev of the chroot's own, not the host's bound in: the few nodes a
+# machine's programs open, a devpts instance and a /dev/shm (Open MPI's
+# shared memory).  What the tests do to /dev (a writer that replaced a
+# device, a package's script) stays in the chroot, and chroot_dev_ok says
+# whether it did.
+make_dev() { # DIR
+    mount -t tmpfs -o mode=755,nosuid tmpfs "$1/dev" || return 1
+    for n in "null 1 3" "zero 1 5" "full 1 7" "random 1 8" "urandom 1 9" "tty 5 0"; do
+        set -- "$1" $n
+        mknod -m 666 "$1/dev/$2" c "$3" "$4" || return 1
+        set -- "$1"
+    done
+    mkdir -p "$1/dev/pts" "$1/dev/shm" || return 1
+    mount -t devpts -o newinstance,ptmxmode=0666,mode=620 devpts "$1/dev/pts" || return 1
+    mount -t tmpfs -o mode=1777,nosuid,nodev tmpfs "$1/dev/shm" || return 1
+    ln -s pts/ptmx "$1/dev/ptmx" && ln -s /proc/self/fd "$1/dev/fd" &&
+        ln -s /proc/self/fd/0 "$1/dev/stdin" && ln -s /proc/self/fd/1 "$1/dev/stdout" &&
+        ln -s /proc/self/fd/2 "$1/dev/stderr"
+}
+chroot_dev_ok() { # DIR: the chroot's /dev/null and /dev/full are still devices
+    [ -c "$1/dev/null" ] && [ -c "$1/dev/full" ]
+}
 mount_all() { # DIR
     mount --bind "$1" "$1" && mount --make-private "$1" || { echo "cannot bind-mount $1 on itself"; return 1; }
     for m in $MOUNTS; do
@@ -77,6 +100,7 @@ mount_all() { # DIR
         mkdir -p "$1/$m" && mount $how "/$m" "$1/$m" && mount --make-rslave "$1/$m" ||
             { echo "cannot bind-mount /$m on $1/$m"; return 1; }
     done
+    mkdir -p "$1/dev" && make_dev "$1" || { echo "cannot make $1/dev"; return 1; }
 }
 # Remove a root only with nothing mounted in it, and never across a mount.
 remove_root() { # DIR
@@ -112,6 +136,11 @@ in_root() {
         chroot "$1" /bin/sh -c "$2" </dev/null &
     wait $!
     rc=$?
+    if ! chroot_dev_ok "$1"; then
+        echo "check-fresh-machine: this stage replaced the chroot's /dev/null or /dev/full with a file" \
+             "(a writer or a test that renames over a device)" >&2
+        rc=1
+    fi
     unmount_all "$1"
     current=
     return $rc
