@@ -42,34 +42,48 @@ int cli_spec_short_shown(const cli_spec_t *spec, cli_flag_t flag)
     return c != 0 && alias_of_short(spec, c) == NULL;
 }
 
+/* Entry t->n, for a short option: the letter c (its spelling "-c"). */
+static void add_short(table_t *t, cli_flag_t flag, const cli_alias_t *alias, char letter, int has_arg)
+{
+    entry_t *e = &t->entry[t->n];
+    size_t len = strlen(t->shortopts);
+    unsigned char c = (unsigned char)letter;
+    assert(t->n < MAX_ENTRIES);
+    assert(c < 128 && t->by_char[c] < 0); /* one meaning per letter */
+    e->flag = flag;
+    e->alias = alias;
+    e->has_arg = has_arg;
+    t->shortopts[len] = (char)c;
+    if (has_arg) {
+        t->shortopts[len + 1] = ':';
+    }
+    t->by_char[c] = t->n;
+    t->n++;
+}
+
+/* Entry t->n, for a spelling "--name" (kept: getopt_long reads it later)
+ * or "-c". */
 static void add(table_t *t, cli_flag_t flag, const cli_alias_t *alias, const char *spelling, int has_arg)
 {
     entry_t *e = &t->entry[t->n];
+    struct option *o = &t->longopts[t->n_long];
+    int k;
+    if (spelling[1] != '-') {
+        add_short(t, flag, alias, spelling[1], has_arg);
+        return;
+    }
     assert(t->n < MAX_ENTRIES);
     e->flag = flag;
     e->alias = alias;
     e->has_arg = has_arg;
-    if (spelling[1] == '-') {
-        struct option *o = &t->longopts[t->n_long];
-        int k;
-        for (k = 0; k < t->n_long; k++) {
-            assert(strcmp(t->longopts[k].name, spelling + 2) != 0); /* one meaning per spelling */
-        }
-        t->n_long++;
-        o->name = spelling + 2;
-        o->has_arg = has_arg ? required_argument : no_argument;
-        o->flag = NULL;
-        o->val = 256 + t->n;
-    } else {
-        size_t len = strlen(t->shortopts);
-        unsigned char c = (unsigned char)spelling[1];
-        assert(c < 128 && t->by_char[c] < 0); /* one meaning per letter */
-        t->shortopts[len] = (char)c;
-        if (has_arg) {
-            t->shortopts[len + 1] = ':';
-        }
-        t->by_char[c] = t->n;
+    for (k = 0; k < t->n_long; k++) {
+        assert(strcmp(t->longopts[k].name, spelling + 2) != 0); /* one meaning per spelling */
     }
+    t->n_long++;
+    o->name = spelling + 2;
+    o->has_arg = has_arg ? required_argument : no_argument;
+    o->flag = NULL;
+    o->val = 256 + t->n;
     t->n++;
 }
 
@@ -78,8 +92,7 @@ static void add_flag(table_t *t, const cli_spec_t *spec, cli_flag_t flag)
     const cli_flag_info_t *f = cli_flag_info(flag);
     add(t, flag, NULL, f->long_name, f->arg != NULL);
     if (cli_spec_short_shown(spec, flag)) {
-        char s[3] = {'-', f->short_name, '\0'};
-        add(t, flag, NULL, s, f->arg != NULL);
+        add_short(t, flag, NULL, f->short_name, f->arg != NULL);
     }
 }
 

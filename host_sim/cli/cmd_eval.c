@@ -12,6 +12,7 @@
  * written in its row, so `gnp run --seed` reproduces any one of them, and
  * the results do not depend on the thread count.
  */
+#include <assert.h>
 #include <limits.h>
 #include <math.h>
 #include <stdio.h>
@@ -468,6 +469,7 @@ static int run_jobs(eval_t *e)
     for (j = 0; j < e->n_jobs; j++) {
         if (e->jobs[j].status != SIM_EPISODE_OK) {
             size_t per_genome = (size_t)e->arena->n_starts * e->o.reps;
+            assert(e->arena->n_starts > 0 && e->o.reps > 0); /* n_jobs is genomes x starts x reps */
             explain_rejection(&e->genomes[j / per_genome], &e->jobs[j],
                               e->arena->start[j / e->o.reps % e->arena->n_starts].name);
             return CLI_BAD_INPUT;

@@ -72,7 +72,7 @@ static int load(const char *path, const char *name, gnp_genome_t *g, io_genome_m
         fprintf(stderr, "gnp export: --name: longer than %d characters\n", IO_GENOME_NAME_MAX - 1);
         return CLI_BAD_INPUT;
     }
-    strcpy(meta->name, name);
+    memcpy(meta->name, name, strlen(name) + 1); /* fits: checked above */
     if (io_genome_meta_check(meta, err, sizeof err) != 0) {
         fprintf(stderr, "gnp export: --name: %s\n", err);
         return CLI_BAD_INPUT;

@@ -71,7 +71,7 @@ ga_evaluator_t *ga_evaluator_new(const ga_config_t *cfg, uint32_t threads, bool 
     ev->capacity = (size_t)cfg->population * cfg->trials;
     ev->jobs = calloc(ev->capacity, sizeof *ev->jobs);
     ev->agents = calloc(cfg->population, sizeof *ev->agents);
-    ev->learned = calloc(ev->capacity, sizeof *ev->learned);
+    ev->learned = calloc(ev->capacity, sizeof *ev->learned); /* NOLINT(bugprone-sizeof-expression): an array of pointers */
     ev->job_individual = calloc(ev->capacity, sizeof *ev->job_individual);
     ev->pool = sim_pool_create(ev->arena, cfg->ir_model, threads);
     if (ev->jobs == NULL || ev->agents == NULL || ev->learned == NULL ||
@@ -133,7 +133,7 @@ static int run_jobs(ga_evaluator_t *ev, sim_job_t *jobs, gnp_genome_t *const *le
     }
     sim_pool_run(ev->pool, jobs, n);
     for (j = 0; j < n; j++) {
-        if (jobs[j].agent != NULL && jobs[j].status == SIM_EPISODE_OK) {
+        if (learned != NULL && jobs[j].agent != NULL && jobs[j].status == SIM_EPISODE_OK) {
             gnp_agent_store_q(jobs[j].agent, learned[j]);
         }
     }

@@ -101,9 +101,10 @@ int ga_population_next(const ga_population_t *cur, ga_population_t *next,
                        const ga_ops_params_t *p, ga_rand_t *r)
 {
     double *fitness = malloc(cur->size * sizeof *fitness);
-    uint32_t *order = malloc((counts->elite ? counts->elite : 1) * sizeof *order);
+    uint32_t *order = calloc(counts->elite ? counts->elite : 1, sizeof *order);
     uint32_t k, out = 0;
-    if (fitness == NULL || order == NULL) {
+    /* More elites than individuals: ga_population_best() could not rank them. */
+    if (fitness == NULL || order == NULL || counts->elite > cur->size) {
         free(fitness);
         free(order);
         return -1;

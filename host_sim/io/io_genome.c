@@ -138,6 +138,13 @@ void io_genome_fault_text(const gnp_genome_t *g, const gnp_fault_t *f, char *out
         snprintf(out, out_len, "%s", gnp_status_name(GNP_ERR_NULL));
         return;
     }
+    if (node == NULL || s == NULL) {
+        /* Not a record gnp_genome_validate() writes: its node or sub node
+         * is beyond this build's arrays, so there is nothing to quote. */
+        snprintf(out, out_len, "%s (node %u sub %u, beyond this build's %d x %d)",
+                 gnp_status_name(f->status), i, ip, GNP_MAX_NODES, GNP_SUBNODES);
+        return;
+    }
     switch (f->status) {
     case GNP_ERR_FORMAT_VERSION:
         snprintf(out, out_len, "format_version %u, this build reads %d", g->format_version,
@@ -678,7 +685,7 @@ static int parse_meta(const io_json_ctx_t *c, const cJSON *root, io_genome_meta_
     if (strlen(s) >= sizeof meta->name) {
         return io_json_fail(c, "", "\"name\" longer than %d characters", IO_GENOME_NAME_MAX - 1);
     }
-    strcpy(meta->name, s);
+    memcpy(meta->name, s, strlen(s) + 1); /* fits: checked above */
     s = io_json_string(c, "", root, "case");
     if (s == NULL) {
         return -1;
@@ -686,7 +693,7 @@ static int parse_meta(const io_json_ctx_t *c, const cJSON *root, io_genome_meta_
     if (strlen(s) >= sizeof meta->case_name) {
         return io_json_fail(c, "", "\"case\" longer than %d characters", IO_GENOME_CASE_MAX - 1);
     }
-    strcpy(meta->case_name, s);
+    memcpy(meta->case_name, s, strlen(s) + 1); /* fits: checked above */
     if (parse_seed(c, root, &meta->seed) != 0 ||
         io_json_int(c, "", root, "generation", 0, UINT32_MAX, &d) != 0) {
         return -1;

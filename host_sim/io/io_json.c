@@ -183,7 +183,7 @@ cJSON *io_json_parse(const char *text, size_t len, const char *source, const cha
             size_t n;
             for (n = 0; n + 1 < sizeof near && pos + n < len && copy[pos + n] != '\n'; n++) {
                 unsigned char ch = (unsigned char)copy[pos + n];
-                near[n] = (ch >= 0x20 && ch < 0x7f) ? (char)ch : '?';
+                near[n] = (char)((ch >= 0x20 && ch < 0x7f) ? ch : '?');
             }
             near[n] = '\0';
             io_set_err(err, err_len, "%s:%lu:%lu: not valid JSON near \"%s\"", source, line, col, near);
@@ -277,6 +277,7 @@ int io_json_int(const io_json_ctx_t *c, const char *where, const cJSON *obj, con
 {
     const cJSON *v = io_json_field(c, where, obj, key);
     double d;
+    *out = 0; /* defined on failure too */
     if (v == NULL) {
         return -1;
     }

@@ -1,6 +1,7 @@
 /* sim_arena.c - the arena file parser and its geometric checks (sim_arena.h). */
 #include "sim/sim_arena.h"
 
+#include <assert.h>
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
@@ -197,10 +198,10 @@ static int add_poly(sim_arena_t *a, const ctx_t *c, uint32_t line, sim_poly_kind
         int n = (k + 1) % nv;
         sim_segment_t *s = &a->segment[a->n_segments];
         double len;
-        s->ax = v[2 * k];
-        s->ay = v[2 * k + 1];
-        s->bx = v[2 * n];
-        s->by = v[2 * n + 1];
+        s->ax = v[2 * (size_t)k];
+        s->ay = v[2 * (size_t)k + 1];
+        s->bx = v[2 * (size_t)n];
+        s->by = v[2 * (size_t)n + 1];
         s->line = line;
         len = hypot(s->bx - s->ax, s->by - s->ay);
         if (!(len >= SIM_ARENA_MIN_SEGMENT_MM)) {
@@ -220,6 +221,7 @@ static int parse_poly(sim_arena_t *a, const ctx_t *c, uint32_t line, sim_poly_ki
     int closed = kind != SIM_POLY_WALL;
     int nv, k;
     double v[2 * SIM_ARENA_MAX_SEGMENTS + 2];
+    assert(ntok <= MAX_TOKENS); /* the tokenizer's bound: v holds every coordinate */
     if ((ntok - 1) % 2 != 0) {
         return fail(c, line, "%s: odd number of coordinates (%d): expected x y pairs",
                     kind_name[kind], ntok - 1);
@@ -229,10 +231,14 @@ static int parse_poly(sim_arena_t *a, const ctx_t *c, uint32_t line, sim_poly_ki
         return fail(c, line, "%s: %d vertices, needs at least %d", kind_name[kind], nv,
                     closed ? 3 : 2);
     }
-    for (k = 1; k < ntok; k++) {
-        if (parse_number(tok[k], &v[k - 1]) != 0) {
-            return fail(c, line, "%s: coordinate %d '%s' is not a number in -1e6..1e6",
-                        kind_name[kind], k, tok[k]);
+    /* Vertex k is coordinates 2k + 1 and 2k + 2: tok[1..ntok) in pairs. */
+    for (k = 0; k < nv; k++) {
+        int t;
+        for (t = 2 * k + 1; t <= 2 * k + 2; t++) {
+            if (parse_number(tok[t], &v[t - 1]) != 0) {
+                return fail(c, line, "%s: coordinate %d '%s' is not a number in -1e6..1e6",
+                            kind_name[kind], t, tok[t]);
+            }
         }
     }
     return add_poly(a, c, line, kind, kind_name[kind], v, nv);
@@ -271,8 +277,8 @@ static int parse_circle(sim_arena_t *a, const ctx_t *c, uint32_t line, char **to
     }
     for (k = 0; k < n; k++) {
         double t = 2.0 * PI * k / n;
-        v[2 * k] = x + r * cos(t);
-        v[2 * k + 1] = y + r * sin(t);
+        v[2 * (size_t)k] = x + r * cos(t);
+        v[2 * (size_t)k + 1] = y + r * sin(t);
     }
     return add_poly(a, c, line, SIM_POLY_OBSTACLE, "circle", v, n);
 }
