@@ -1,6 +1,6 @@
 /* cli_data.c - see cli_data.h. */
 /* realpath() is XSI. */
-#define _XOPEN_SOURCE 700
+#define _XOPEN_SOURCE 700 /* NOLINT(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp): POSIX's feature-test macro, the application's to define */
 
 #include "cli/cli_data.h"
 

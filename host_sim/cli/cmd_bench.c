@@ -194,7 +194,8 @@ static int bench_threads(const sim_arena_t *arena, sim_ir_model_t ir, const sim_
         for (k = 0; k < episodes; k++) {
             same &= batch[k].status == SIM_EPISODE_OK &&
                     batch[k].result.reward_sum_q12 == jobs[k].result.reward_sum_q12 &&
-                    memcmp(&batch[k].result.end, &jobs[k].result.end, sizeof batch[k].result.end) == 0;
+                    memcmp(&batch[k].result.end, &jobs[k].result.end, /* NOLINT(bugprone-suspicious-memory-comparison,cert-exp42-c,cert-flp37-c): bit for bit is the point */
+                            sizeof batch[k].result.end) == 0;
         }
         rate[run] = (double)total_steps / (t1 - t0);
         printf("batch: %zu episodes on %u thread%s in %.3f s = %.0f robot-steps/s; "

@@ -149,8 +149,10 @@ static int start_pose(const run_opts_t *o, const sim_arena_t *arena, sim_pose_t 
         char tail;
         /* The same bounds as an arena file's numbers (sim_arena.h), and a
          * heading within +-3600 degrees: beyond that a double no longer
-         * holds the angle to the degree. */
-        if (sscanf(o->pose_text, "%lf,%lf,%lf%c", &pose->x, &pose->y, &deg, &tail) != 3 ||
+         * holds the angle to the degree.  An unconvertible number fails the
+         * count, trailing text the %c, an overflow (+-HUGE_VAL) the bounds. */
+        if (sscanf( /* NOLINT(cert-err34-c): conversion errors are caught, see above */
+                   o->pose_text, "%lf,%lf,%lf%c", &pose->x, &pose->y, &deg, &tail) != 3 ||
             !(fabs(pose->x) <= SIM_ARENA_COORD_MAX) || !(fabs(pose->y) <= SIM_ARENA_COORD_MAX) ||
             !(fabs(deg) <= 3600.0)) {
             return cli_arg_bad("run", CLI_F_POSE, o->pose_text,

@@ -10,7 +10,7 @@
  * one machine with its evaluations spread over the ranks; every other rank
  * only serves them (dist_serve) and reads no flag, no file. */
 /* realpath() is XSI. */
-#define _XOPEN_SOURCE 700
+#define _XOPEN_SOURCE 700 /* NOLINT(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp): POSIX's feature-test macro, the application's to define */
 
 #include <inttypes.h>
 #include <libgen.h>

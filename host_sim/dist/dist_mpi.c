@@ -410,7 +410,7 @@ static int reserve(dist_t *d, size_t n)
         int *owner = realloc(d->owner, n * sizeof *owner);
         sim_job_t *share = owner == NULL ? NULL : realloc(d->share, n * sizeof *share);
         size_t *index = share == NULL ? NULL : realloc(d->share_index, n * sizeof *index);
-        gnp_genome_t **learned = index == NULL ? NULL : realloc(d->share_learned, n * sizeof *learned);
+        gnp_genome_t **learned = index == NULL ? NULL : realloc(d->share_learned, n * sizeof *learned); /* NOLINT(bugprone-sizeof-expression): an array of pointers */
         if (owner != NULL) {
             d->owner = owner;
         }
@@ -805,7 +805,7 @@ static int worker_batch(dist_t *d, worker_t *w, const unsigned char *data, size_
     }
     genomes = calloc(n_genomes ? n_genomes : 1, sizeof *genomes);
     learned = calloc(n_jobs ? n_jobs : 1, sizeof *learned);
-    targets = calloc(n_jobs ? n_jobs : 1, sizeof *targets);
+    targets = calloc(n_jobs ? n_jobs : 1, sizeof *targets); /* NOLINT(bugprone-sizeof-expression): an array of pointers */
     jobs = calloc(n_jobs ? n_jobs : 1, sizeof *jobs);
     index = calloc(n_jobs ? n_jobs : 1, sizeof *index);
     if (genomes == NULL || learned == NULL || targets == NULL || jobs == NULL || index == NULL) {

@@ -18,7 +18,7 @@ static void sanitize(char *dst, size_t dst_len, const char *src)
     size_t k = 0;
     for (; *src != '\0' && k + 1 < dst_len; src++) {
         char c = *src;
-        dst[k++] = io_name_char(c) || c == '.' || c == '/' ? c : '?';
+        dst[k++] = (char)(io_name_char(c) || c == '.' || c == '/' ? c : '?');
     }
     dst[k] = '\0';
 }
@@ -110,7 +110,7 @@ char *io_export_header_text(const gnp_genome_t *g, const io_genome_meta_t *meta_
     }
     for (k = 0; meta->name[k] != '\0'; k++) {
         char c = meta->name[k];
-        guard[k] = c == '-' ? '_' : (c >= 'a' && c <= 'z') ? (char)(c - 'a' + 'A') : c;
+        guard[k] = (char)(c == '-' ? '_' : (c >= 'a' && c <= 'z') ? c - 'a' + 'A' : c);
     }
     guard[k] = '\0';
     sanitize(src, sizeof src, source != NULL ? source : "(memory)");

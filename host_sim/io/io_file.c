@@ -1,6 +1,6 @@
 /* io_file.c - whole-file reads and atomic writes (see io_file.h). */
 /* realpath() is XSI: ask for it beside the POSIX the build selects. */
-#define _XOPEN_SOURCE 700
+#define _XOPEN_SOURCE 700 /* NOLINT(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp): POSIX's feature-test macro, the application's to define */
 #include "io/io_file.h"
 
 #include <errno.h>

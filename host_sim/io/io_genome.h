@@ -49,7 +49,7 @@ struct cJSON;
 
 /* Genome files larger than this are refused unread (a 61-node genome is
  * about 15 KB; the cap leaves room for a large config). */
-#define IO_GENOME_MAX_FILE_BYTES (16u * 1024u * 1024u)
+#define IO_GENOME_MAX_FILE_BYTES ((size_t)16 * 1024 * 1024)
 
 /* name: 1..63 characters of [A-Za-z0-9_-]: it becomes a file name
  * (genomes/<name>.h) and a C string in exported headers.

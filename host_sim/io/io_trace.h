@@ -23,7 +23,7 @@
 #include "gnp_trace.h"
 
 /* Traces larger than this are refused unread (a million steps is 18 MB). */
-#define IO_TRACE_MAX_FILE_BYTES (64u * 1024u * 1024u)
+#define IO_TRACE_MAX_FILE_BYTES ((size_t)64 * 1024 * 1024)
 #define IO_TRACE_MAX_STEPS \
     ((IO_TRACE_MAX_FILE_BYTES - GNP_TRACE_HEADER_BYTES) / GNP_TRACE_STEP_BYTES)
 

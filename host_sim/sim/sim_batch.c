@@ -83,7 +83,7 @@ sim_pool_t *sim_pool_create(const sim_arena_t *arena, sim_ir_model_t ir, unsigne
     pthread_mutex_init(&pool->mu, NULL);
     pthread_cond_init(&pool->start_cv, NULL);
     pthread_cond_init(&pool->done_cv, NULL);
-    pool->worlds = calloc(threads, sizeof *pool->worlds);
+    pool->worlds = calloc(threads, sizeof *pool->worlds); /* NOLINT(bugprone-sizeof-expression): an array of pointers */
     pool->tids = calloc(threads, sizeof *pool->tids);
     pool->args = calloc(threads, sizeof *pool->args);
     if (pool->worlds == NULL || pool->tids == NULL || pool->args == NULL) {

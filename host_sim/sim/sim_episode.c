@@ -220,7 +220,7 @@ sim_episode_status_t sim_episode_run(sim_world_t *world, const sim_episode_t *ep
             break;
         }
         /* The same readings give the same reward: computed once. */
-        l = seen == scored ? r : gnp_reward_q12(seen, wh);
+        l = (gnp_q12_t)(seen == scored ? r : gnp_reward_q12(seen, wh));
         sum += r;
         signal_sum += l;
         if (trace != NULL) {
