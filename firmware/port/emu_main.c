@@ -46,7 +46,7 @@ static int emu_read(void *ctx, uint8_t *buf, uint32_t n)
 
 static int emu_flush(emu_io_t *io)
 {
-    if (io->fill != 0u && gnp_sh_write(io->out, io->buf, io->fill) != 0) {
+    if ((io->fill != 0u) && (gnp_sh_write(io->out, io->buf, io->fill) != 0)) {
         io->failed = 1;
     }
     io->fill = 0;
@@ -59,7 +59,7 @@ static int emu_write(void *ctx, const uint8_t *buf, uint32_t n)
     emu_io_t *io = ctx;
     uint32_t k;
     for (k = 0; k < n; k++) {
-        if (io->fill == OUT_BUFFER_BYTES && emu_flush(io) != 0) {
+        if ((io->fill == OUT_BUFFER_BYTES) && (emu_flush(io) != 0)) {
             return -1;
         }
         io->buf[io->fill++] = buf[k];
@@ -174,13 +174,13 @@ int main(void)
 #endif
 
     /* argv[0] is the program name, then the trace and the result paths. */
-    if (gnp_sh_cmdline(cmdline, sizeof cmdline) != 0 || gnp_sh_split_words(cmdline, words, 4) != 3u) {
+    if ((gnp_sh_cmdline(cmdline, sizeof cmdline) != 0) || (gnp_sh_split_words(cmdline, words, 4) != 3u)) {
         gnp_sh_puts("usage: emu_replay TRACE RESULT (via -semihosting-config arg=...)\n");
         gnp_sh_exit(GNP_EXIT_USAGE);
     }
     io.in = gnp_sh_open(words[1], GNP_SH_MODE_RB);
     io.out = gnp_sh_open(words[2], GNP_SH_MODE_WB);
-    if (io.in < 0 || io.out < 0) {
+    if ((io.in < 0) || (io.out < 0)) {
         gnp_sh_puts("emu_replay: cannot open the trace or the result file\n");
         gnp_sh_exit((uint32_t)GNP_REPLAY_ERR_IO);
     }
@@ -189,7 +189,7 @@ int main(void)
     rio.ctx = &io;
     rio.trace_bytes = gnp_sh_flen(io.in);
     st = gnp_replay_run(&GNP_GENOME, &rio, &ctl, meter, NULL, NULL);
-    if (emu_flush(&io) != 0 && st == GNP_REPLAY_OK) {
+    if ((emu_flush(&io) != 0) && (st == GNP_REPLAY_OK)) {
         st = GNP_REPLAY_ERR_IO;
     }
     (void)gnp_sh_close(io.in);

@@ -52,7 +52,7 @@ int memcmp(const void *a, const void *b, size_t n)
     const unsigned char *q = b;
     for (; n > 0u; n--, p++, q++) {
         if (*p != *q) {
-            return *p < *q ? -1 : 1;
+            return (*p < *q) ? -1 : 1;
         }
     }
     return 0;

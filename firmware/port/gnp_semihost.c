@@ -65,7 +65,7 @@ int gnp_sh_close(int32_t fd)
 {
     uint32_t block[1];
     block[0] = (uint32_t)fd;
-    return semihost(SYS_CLOSE, block) == 0u ? 0 : -1;
+    return (semihost(SYS_CLOSE, block) == 0u) ? 0 : -1;
 }
 
 /* SYS_READ / SYS_WRITE return the count not transferred.  A pipe (the
@@ -112,7 +112,7 @@ int gnp_sh_cmdline(char *buf, uint32_t size)
     uint32_t block[2];
     block[0] = (uint32_t)buf;
     block[1] = size;
-    return semihost(SYS_GET_CMDLINE, block) == 0u ? 0 : -1;
+    return (semihost(SYS_GET_CMDLINE, block) == 0u) ? 0 : -1;
 }
 
 void gnp_sh_puts(const char *s)
@@ -135,7 +135,7 @@ unsigned gnp_sh_split_words(char *line, char *words[], unsigned max)
 {
     unsigned n = 0;
     char *p = line;
-    while (*p != '\0' && n < max) {
+    while ((*p != '\0') && (n < max)) {
         while (*p == ' ') {
             *p++ = '\0';
         }
@@ -143,7 +143,7 @@ unsigned gnp_sh_split_words(char *line, char *words[], unsigned max)
             break;
         }
         words[n++] = p;
-        while (*p != ' ' && *p != '\0') {
+        while ((*p != ' ') && (*p != '\0')) {
             p++;
         }
     }

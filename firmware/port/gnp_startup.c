@@ -21,12 +21,16 @@
 
 #include "gnp_port.h"
 
+/* The linker script's symbols: their names are the toolchain's convention
+ * (gnp_sections.ld), reserved to the implementation on purpose. */
+/* NOLINTBEGIN(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp) */
 extern uint32_t __data_load[];
 extern uint32_t __data_start[];
 extern uint32_t __data_end[];
 extern uint32_t __bss_start[];
 extern uint32_t __bss_end[];
 extern uint32_t __stack_top[];
+/* NOLINTEND(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp) */
 
 int main(void);
 void Reset_Handler(void);

@@ -200,7 +200,7 @@ static void set_bits(uint32_t addr, uint32_t bits)
 
 static uint32_t pcr(const gnp_kl02_pin_t *p)
 {
-    return p->port_b != 0u ? PORTB_PCR(p->pin) : PORTA_PCR(p->pin);
+    return (p->port_b != 0u) ? PORTB_PCR(p->pin) : PORTA_PCR(p->pin);
 }
 
 static void cop_service(void)
@@ -272,7 +272,7 @@ static void stop(unsigned blinks)
     set_bits(GPIOB_PDDR, 1u << PIN_LED);
     for (;;) {
         unsigned k;
-        for (k = 0; k < 2u * blinks; k++) {
+        for (k = 0; k < (2u * blinks); k++) {
             led((k & 1u) == 0u);
             fault_tick();
             fault_tick();
@@ -361,7 +361,7 @@ void gnp_port_read_sensors(uint16_t sensors[GNP_SENSORS])
 static void drive(uint32_t tpm, int speed)
 {
     int s = gnp_sat_speed(speed);
-    uint32_t duty = (uint32_t)(s < 0 ? -s : s) * (PWM_MOD + 1u) / (uint32_t)GNP_SPEED_MAX;
+    uint32_t duty = ((uint32_t)((s < 0) ? -s : s) * (PWM_MOD + 1u)) / (uint32_t)GNP_SPEED_MAX;
     /* One channel pulses, the other stays low: never both sides on. */
     WR(TPM_CV(tpm, 0u), s > 0 ? duty : 0u);
     WR(TPM_CV(tpm, 1u), s < 0 ? duty : 0u);
@@ -377,7 +377,7 @@ void gnp_port_fault(const gnp_fault_t *fault)
 {
     /* A CPU exception has no fault record; a rejected genome blinks its
      * status (1-14). */
-    stop(fault == NULL ? BLINKS_CPU_FAULT : (unsigned)fault->status);
+    stop((fault == NULL) ? BLINKS_CPU_FAULT : (unsigned)fault->status);
 }
 
 /* Kinetis flash configuration field (0x400-0x40F, read at reset; layout

@@ -58,7 +58,7 @@ static struct {
 
 static void flush(void)
 {
-    if (board.fill != 0u && gnp_sh_write(board.out, board.buf, board.fill) != 0) {
+    if ((board.fill != 0u) && (gnp_sh_write(board.out, board.buf, board.fill) != 0)) {
         gnp_sh_exit((uint32_t)GNP_REPLAY_ERR_IO);
     }
     board.fill = 0;
@@ -76,17 +76,17 @@ static void stop(uint32_t code, const char *why)
 
 static int same_learning(const gnp_learning_t *a, const gnp_learning_t *b)
 {
-    return a->epsilon == b->epsilon && a->alpha == b->alpha && a->gamma == b->gamma &&
-           a->learning == b->learning && a->fixed_stages == b->fixed_stages;
+    return (a->epsilon == b->epsilon) && (a->alpha == b->alpha) && (a->gamma == b->gamma) &&
+           (a->learning == b->learning) && (a->fixed_stages == b->fixed_stages);
 }
 
 static int is_word(const char *s, const char *word)
 {
-    while (*s != '\0' && *s == *word) {
+    while ((*s != '\0') && (*s == *word)) {
         s++;
         word++;
     }
-    return *s == '\0' && *word == '\0';
+    return (*s == '\0') && (*word == '\0');
 }
 
 void gnp_port_init(void)
@@ -96,28 +96,28 @@ void gnp_port_init(void)
     uint8_t header[GNP_TRACE_HEADER_BYTES];
     const gnp_learning_t robot = GNP_ROBOT_LEARNING;
     gnp_trace_header_t h;
-    unsigned n_words, first;
-    int32_t len;
+    unsigned n_words;
+    unsigned first;
 
     if (gnp_sh_cmdline(cmdline, sizeof cmdline) != 0) {
         n_words = 0;
     } else {
         n_words = gnp_sh_split_words(cmdline, words, 6);
     }
-    board.live = n_words == 5u && is_word(words[1], "--live");
+    board.live = (n_words == 5u) && is_word(words[1], "--live");
     first = board.live ? 3u : 1u;
-    if (n_words != first + 2u ||
+    if ((n_words != (first + 2u)) ||
         (board.live && !is_word(words[2], "noisy") && !is_word(words[2], "median3"))) {
         stop(EXIT_USAGE, "usage: robot [--live noisy|median3] TRACE WHEELS (via -semihosting-config arg=...)\n");
     }
     if (board.live && is_word(words[2], "median3") != (gnp_robot_median3 != 0u)) {
-        stop((uint32_t)GNP_REPLAY_ERR_TRACE, gnp_robot_median3 != 0u
+        stop((uint32_t)GNP_REPLAY_ERR_TRACE, (gnp_robot_median3 != 0u)
                                                  ? "robot: this image learns from median3, not noisy\n"
                                                  : "robot: this image learns from noisy, not median3\n");
     }
     board.in = gnp_sh_open(words[first], GNP_SH_MODE_RB);
     board.out = gnp_sh_open(words[first + 1u], GNP_SH_MODE_WB);
-    if (board.in < 0 || board.out < 0) {
+    if ((board.in < 0) || (board.out < 0)) {
         stop((uint32_t)GNP_REPLAY_ERR_IO, "robot: cannot open the trace or the wheel file\n");
     }
     if (gnp_sh_read(board.in, header, sizeof header) != 0) {
@@ -127,9 +127,9 @@ void gnp_port_init(void)
         stop((uint32_t)GNP_REPLAY_ERR_TRACE, "robot: invalid trace header\n");
     }
     if (!board.live) {
-        len = gnp_sh_flen(board.in);
-        if (len < 0 || h.n_steps > (uint32_t)(INT32_MAX / GNP_TRACE_STEP_BYTES) ||
-            (uint32_t)len != GNP_TRACE_HEADER_BYTES + h.n_steps * GNP_TRACE_STEP_BYTES) {
+        int32_t len = gnp_sh_flen(board.in);
+        if ((len < 0) || (h.n_steps > (uint32_t)(INT32_MAX / GNP_TRACE_STEP_BYTES)) ||
+            ((uint32_t)len != (GNP_TRACE_HEADER_BYTES + (h.n_steps * GNP_TRACE_STEP_BYTES)))) {
             stop((uint32_t)GNP_REPLAY_ERR_TRACE, "robot: trace length is not its header's step count\n");
         }
     }
@@ -174,12 +174,12 @@ void gnp_port_read_sensors(uint16_t sensors[GNP_SENSORS])
 
 void gnp_port_set_wheels(gnp_wheels_t wheels)
 {
-    if (board.fill + GNP_RESULT_STEP_BYTES > OUT_BYTES) {
+    if ((board.fill + GNP_RESULT_STEP_BYTES) > OUT_BYTES) {
         flush();
     }
     gnp_result_encode_wheels(board.buf + board.fill, wheels);
     board.fill += GNP_RESULT_STEP_BYTES;
-    if (board.live) {
+    if (board.live != 0) {
         flush();
     }
 }

@@ -12,7 +12,7 @@ static gnp_status_t check_learning(const gnp_learning_t *learn)
     if (learn == NULL) {
         return GNP_ERR_NULL;
     }
-    if (learn->epsilon > GNP_P15_ONE || learn->alpha > GNP_P15_ONE || learn->gamma > GNP_P15_ONE ||
+    if ((learn->epsilon > GNP_P15_ONE) || (learn->alpha > GNP_P15_ONE) || (learn->gamma > GNP_P15_ONE) ||
         (learn->fixed_stages & ~(GNP_FIX_SUBNODE | GNP_FIX_CONNECTION)) != 0u) {
         return GNP_ERR_LEARNING_PARAM;
     }
@@ -23,7 +23,10 @@ gnp_status_t gnp_agent_init(gnp_agent_t *agent, const gnp_genome_t *genome,
                             const gnp_learning_t *learn, uint32_t seed, gnp_fault_t *fault)
 {
     gnp_status_t st;
-    unsigned i, ip, q, r;
+    unsigned i;
+    unsigned ip;
+    unsigned q;
+    unsigned r;
 
     if (agent == NULL) {
         return GNP_ERR_NULL;
@@ -49,15 +52,18 @@ gnp_status_t gnp_agent_init(gnp_agent_t *agent, const gnp_genome_t *genome,
         for (ip = 0; ip < GNP_SUBNODES; ip++) {
             const gnp_subnode_t *s = &genome->node[i].sub[ip];
             bool used = i < genome->n_nodes;
-            agent->q_sub[i][ip] = used ? s->q : 0;
+            agent->q_sub[i][ip] = (gnp_q12_t)(used ? s->q : 0);
             for (q = 0; q < GNP_BRANCHES; q++) {
                 for (r = 0; r < GNP_CONNECTIONS; r++) {
-                    agent->q_conn[i][ip][q][r] = used ? s->branch[q].q[r] : 0;
+                    agent->q_conn[i][ip][q][r] = (gnp_q12_t)(used ? s->branch[q].q[r] : 0);
                 }
             }
         }
     }
-    agent->pending.node = agent->pending.sub = agent->pending.branch = agent->pending.conn = 0;
+    agent->pending.node = 0;
+    agent->pending.sub = 0;
+    agent->pending.branch = 0;
+    agent->pending.conn = 0;
     agent->has_pending = false;
     agent->current = 0;
     agent->last_nodes = 0;
@@ -112,7 +118,9 @@ gnp_wheels_t gnp_agent_step(gnp_agent_t *agent, const uint16_t sensors[GNP_SENSO
 {
     const gnp_genome_t *g;
     const gnp_learning_t *L;
-    bool learn, fix_sub, fix_conn;
+    bool learn;
+    bool fix_sub;
+    bool fix_conn;
     gnp_q12_t reward = reward_prev; /* credited to the first update of each stage */
     unsigned units = 0;
     unsigned nodes = 0;
@@ -178,9 +186,13 @@ gnp_wheels_t gnp_agent_step(gnp_agent_t *agent, const uint16_t sensors[GNP_SENSO
 
 void gnp_agent_store_q(const gnp_agent_t *agent, gnp_genome_t *out)
 {
-    unsigned n, i, ip, q, r;
+    unsigned n;
+    unsigned i;
+    unsigned ip;
+    unsigned q;
+    unsigned r;
     GNP_ASSERT(agent != NULL && out != NULL);
-    n = out->n_nodes > GNP_MAX_NODES ? GNP_MAX_NODES : out->n_nodes;
+    n = (out->n_nodes > GNP_MAX_NODES) ? GNP_MAX_NODES : out->n_nodes;
     for (i = 0; i < n; i++) {
         if (out->node[i].kind == (uint8_t)GNP_NODE_START) {
             continue; /* the start node has no Q values; its slots stay zero */

@@ -1,13 +1,6 @@
 /* gnp_reward.c - eq. (7) in fixed point (see gnp_reward.h). */
 #include "gnp/gnp_reward.h"
 
-/* (1 - sqrt(d / 20)) / 20 in Q.24 for d = |vR - vL| = 0..20, rounded.
- * Made by: round((1 - sqrt(d/20)) / 20 * 2**24). */
-static const int32_t straightness_q24[2 * GNP_SPEED_MAX + 1] = {
-    838861, 651286, 573590, 513971, 463711, 419430, 379398, 342584, 308319, 276136, 245697,
-    216745, 189082, 162550, 137020, 112386, 88561,  65469,  43048,  21240,  0,
-};
-
 bool gnp_reward_near_wall(const uint16_t sensors[GNP_SENSORS])
 {
     bool some_near = false;
@@ -25,10 +18,16 @@ bool gnp_reward_near_wall(const uint16_t sensors[GNP_SENSORS])
 
 gnp_q12_t gnp_reward_q12(const uint16_t sensors[GNP_SENSORS], gnp_wheels_t wheels)
 {
+    /* (1 - sqrt(d / 20)) / 20 in Q.24 for d = |vR - vL| = 0..20, rounded.
+     * Made by: round((1 - sqrt(d/20)) / 20 * 2**24). */
+    static const int32_t straightness_q24[(2 * GNP_SPEED_MAX) + 1] = {
+        838861, 651286, 573590, 513971, 463711, 419430, 379398, 342584, 308319, 276136, 245697,
+        216745, 189082, 162550, 137020, 112386, 88561,  65469,  43048,  21240,  0,
+    };
     int r = gnp_sat_speed(wheels.right);
     int l = gnp_sat_speed(wheels.left);
     int sum = r + l;
-    int diff = r > l ? r - l : l - r;
+    int diff = (r > l) ? (r - l) : (l - r);
     if (!gnp_reward_near_wall(sensors)) {
         return 0;
     }
@@ -48,9 +47,9 @@ void gnp_median3_init(gnp_median3_t *f)
 
 static uint16_t median3(uint16_t a, uint16_t b, uint16_t c)
 {
-    uint16_t lo = a < b ? a : b;
-    uint16_t hi = a < b ? b : a;
-    return c <= lo ? lo : (c >= hi ? hi : c);
+    uint16_t lo = (a < b) ? a : b;
+    uint16_t hi = (a < b) ? b : a;
+    return (c <= lo) ? lo : ((c >= hi) ? hi : c);
 }
 
 void gnp_median3_push(gnp_median3_t *f, const uint16_t in[GNP_SENSORS], uint16_t out[GNP_SENSORS])
@@ -61,7 +60,7 @@ void gnp_median3_push(gnp_median3_t *f, const uint16_t in[GNP_SENSORS], uint16_t
         if (f->count >= 2u) {
             out[k] = median3(f->older[k], f->old[k], x);
         } else if (f->count == 1u) {
-            out[k] = x < f->old[k] ? x : f->old[k];
+            out[k] = (x < f->old[k]) ? x : f->old[k];
         } else {
             out[k] = x;
         }

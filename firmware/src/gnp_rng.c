@@ -15,7 +15,7 @@ void gnp_rng_seed(gnp_rng_t *rng, uint32_t seed)
     h *= 0xc2b2ae35u;
     h ^= h >> 16;
     /* fmix32(0) = 0, the one state xorshift cannot leave. */
-    rng->state = h != 0u ? h : 0x6d2b79f5u;
+    rng->state = (h != 0u) ? h : 0x6d2b79f5u;
 }
 
 uint32_t gnp_rng_below(gnp_rng_t *rng, uint32_t n)
@@ -30,7 +30,7 @@ uint32_t gnp_rng_below(gnp_rng_t *rng, uint32_t n)
             /* 2^16 mod n: low halves below it are the surplus. */
             uint32_t threshold = (0x10000u - n) % n;
             unsigned redraws = 0;
-            while ((m & 0xFFFFu) < threshold && redraws < GNP_RNG_MAX_REDRAWS) {
+            while (((m & 0xFFFFu) < threshold) && (redraws < GNP_RNG_MAX_REDRAWS)) {
                 m = (gnp_rng_next(rng) >> 16) * n;
                 redraws++;
             }
@@ -43,7 +43,7 @@ uint32_t gnp_rng_below(gnp_rng_t *rng, uint32_t n)
             /* 2^32 mod n: products whose low word is below it are the surplus. */
             uint32_t threshold = (0u - n) % n;
             unsigned redraws = 0;
-            while ((uint32_t)m < threshold && redraws < GNP_RNG_MAX_REDRAWS) {
+            while (((uint32_t)m < threshold) && (redraws < GNP_RNG_MAX_REDRAWS)) {
                 m = (uint64_t)gnp_rng_next(rng) * n;
                 redraws++;
             }

@@ -3,17 +3,16 @@
 
 #include <stddef.h>
 
-/* ORDER REPLAY */
-static const char replay_status_names[GNP_REPLAY_STATUS_COUNT][48] = {
-    "ok",
-    "I/O error or truncated trace",
-    "invalid trace",
-    "trace recorded for another genome",
-    "genome rejected at boot, wheels stopped",
-};
-
 const char *gnp_replay_status_name(gnp_replay_status_t st)
 {
+    /* ORDER REPLAY */
+    static const char replay_status_names[GNP_REPLAY_STATUS_COUNT][48] = {
+        "ok",
+        "I/O error or truncated trace",
+        "invalid trace",
+        "trace recorded for another genome",
+        "genome rejected at boot, wheels stopped",
+    };
     if ((unsigned)st >= (unsigned)GNP_REPLAY_STATUS_COUNT) {
         return "unknown replay status";
     }
@@ -23,7 +22,9 @@ const char *gnp_replay_status_name(gnp_replay_status_t st)
 static gnp_wheels_t metered_step(gnp_control_t *ctl, gnp_replay_meter_t *meter,
                                  const gnp_trace_step_t *s)
 {
-    uint32_t t0, t1, used;
+    uint32_t t0;
+    uint32_t t1;
+    uint32_t used;
     gnp_wheels_t w;
     if (meter == NULL) {
         return gnp_control_step(ctl, s->sensors, s->reward);
@@ -32,10 +33,10 @@ static gnp_wheels_t metered_step(gnp_control_t *ctl, gnp_replay_meter_t *meter,
     w = gnp_control_step(ctl, s->sensors, s->reward);
     t1 = meter->clock();
     used = (t1 - t0) & meter->mask;
-    used = used > meter->overhead ? used - meter->overhead : 0u;
+    used = (used > meter->overhead) ? (used - meter->overhead) : 0u;
     meter->sum += used;
-    meter->max = used > meter->max ? used : meter->max;
-    meter->min = meter->steps == 0u || used < meter->min ? used : meter->min;
+    meter->max = (used > meter->max) ? used : meter->max;
+    meter->min = ((meter->steps == 0u) || (used < meter->min)) ? used : meter->min;
     meter->steps++;
     return w;
 }
@@ -44,8 +45,8 @@ gnp_replay_status_t gnp_replay_run(const gnp_genome_t *genome, const gnp_replay_
                                    gnp_control_t *ctl, gnp_replay_meter_t *meter,
                                    gnp_trace_header_t *header, gnp_trace_error_t *trace_error)
 {
-    uint8_t buf[GNP_RESULT_NODE_BYTES > GNP_TRACE_HEADER_BYTES ? GNP_RESULT_NODE_BYTES
-                                                               : GNP_TRACE_HEADER_BYTES];
+    uint8_t buf[(GNP_RESULT_NODE_BYTES > GNP_TRACE_HEADER_BYTES) ? GNP_RESULT_NODE_BYTES
+                                                                 : GNP_TRACE_HEADER_BYTES];
     gnp_trace_header_t h;
     gnp_trace_error_t terr;
     uint32_t k;
@@ -66,9 +67,9 @@ gnp_replay_status_t gnp_replay_run(const gnp_genome_t *genome, const gnp_replay_
     }
     /* The file must hold exactly n_steps records; the bound also keeps the
      * product from overflowing. */
-    if (io->trace_bytes >= 0 &&
-        (h.n_steps > (uint32_t)(INT32_MAX / GNP_TRACE_STEP_BYTES) ||
-         (uint32_t)io->trace_bytes != GNP_TRACE_HEADER_BYTES + h.n_steps * GNP_TRACE_STEP_BYTES)) {
+    if ((io->trace_bytes >= 0) &&
+        ((h.n_steps > (uint32_t)(INT32_MAX / GNP_TRACE_STEP_BYTES)) ||
+         ((uint32_t)io->trace_bytes != (GNP_TRACE_HEADER_BYTES + (h.n_steps * GNP_TRACE_STEP_BYTES))))) {
         if (trace_error != NULL) {
             *trace_error = GNP_TRACE_ERR_HEADER_SIZE;
         }
@@ -78,7 +79,7 @@ gnp_replay_status_t gnp_replay_run(const gnp_genome_t *genome, const gnp_replay_
     /* The robot's boot check comes first: a corrupted genome is reported as
      * such whatever trace is offered. */
     running = gnp_control_boot(ctl, genome, &h.learn, h.seed) == GNP_OK;
-    if (running && genome->checksum != h.genome_checksum) {
+    if (running && (genome->checksum != h.genome_checksum)) {
         return GNP_REPLAY_ERR_GENOME_ID;
     }
     gnp_result_encode_header(buf, ctl->status, h.genome_checksum, h.n_steps,

@@ -25,7 +25,7 @@ typedef uint16_t gnp_p15_t;
 
 /* A probability or rate num/den, rounded: GNP_P15_RATIO(15, 100) = 4915
  * (0.15).  Integer arithmetic only; for constants. */
-#define GNP_P15_RATIO(num, den) ((gnp_p15_t)(((num) * 32768L + (den) / 2) / (den)))
+#define GNP_P15_RATIO(num, den) ((gnp_p15_t)((((num) * 32768L) + ((den) / 2)) / (den)))
 
 #define GNP_Q12_MAX ((gnp_q12_t)INT16_MAX)
 #define GNP_Q12_MIN ((gnp_q12_t)INT16_MIN)
@@ -76,7 +76,7 @@ static inline gnp_q12_t gnp_mul_sat_q12(gnp_q12_t a, gnp_q12_t b)
 /* Clamp a probability into 0..1.0. */
 static inline gnp_p15_t gnp_sat_p15(uint32_t p)
 {
-    return (gnp_p15_t)(p > GNP_P15_ONE ? GNP_P15_ONE : p);
+    return (gnp_p15_t)((p > GNP_P15_ONE) ? GNP_P15_ONE : p);
 }
 
 /*
@@ -89,8 +89,8 @@ static inline gnp_p15_t gnp_sat_p15(uint32_t p)
  */
 static inline int32_t gnp_scale_p15(int32_t x, gnp_p15_t p)
 {
-    int32_t xc = x > 65535 ? 65535 : (x < -65535 ? -65535 : x);
-    uint32_t pc = p > GNP_P15_ONE ? GNP_P15_ONE : p;
+    int32_t xc = (x > 65535) ? 65535 : ((x < -65535) ? -65535 : x);
+    uint32_t pc = (p > GNP_P15_ONE) ? GNP_P15_ONE : p;
     return gnp_round_shift(xc * (int32_t)pc, GNP_P15_FRAC_BITS);
 }
 

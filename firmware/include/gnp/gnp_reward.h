@@ -48,7 +48,8 @@ gnp_q12_t gnp_reward_q12(const uint16_t sensors[GNP_SENSORS], gnp_wheels_t wheel
  * second).
  */
 typedef struct {
-    uint16_t older[GNP_SENSORS], old[GNP_SENSORS];
+    uint16_t older[GNP_SENSORS];
+    uint16_t old[GNP_SENSORS];
     uint8_t count; /* readings pushed so far, up to 2 */
 } gnp_median3_t;
 

@@ -28,7 +28,7 @@ typedef struct {
 /* v saturated into -GNP_SPEED_MAX..GNP_SPEED_MAX. */
 static inline int gnp_sat_speed(int v)
 {
-    return v > GNP_SPEED_MAX ? GNP_SPEED_MAX : (v < -GNP_SPEED_MAX ? -GNP_SPEED_MAX : v);
+    return (v > GNP_SPEED_MAX) ? GNP_SPEED_MAX : ((v < -GNP_SPEED_MAX) ? -GNP_SPEED_MAX : v);
 }
 
 #endif /* GNP_WHEELS_H */
