@@ -457,6 +457,55 @@ CLUSTER_TESTS := tests/test_cluster_netns.sh tests/test_cluster_slurm.sh
 IO_TEST_PREREQS := $(GNP) $(B)/host/libgnp.a $(B)/io-test/flags.sh $(B)/io-test/io_export_run_json
 TEST_PREREQS    := $(B)/arm/libgnp.a $(GNP) $(IO_TEST_PREREQS) $(EMU_TEST_PREREQS) $(FUZZ_BINS)
 
+# ---- lint and coverage (docs/lint.md) ------------------------------------------------
+#
+# make lint: cppcheck's MISRA C:2012 addon and clang-tidy on everything that
+# goes into a firmware image (FW_LINT_SRCS, checked for the Cortex-M0+ it
+# is built for), and clang-tidy on host_sim.  Each tool writes one report a
+# translation unit under $(B)/lint/ (a host report is remade only when its
+# object is, so its headers count); tests/lint_summary.sh counts them, and
+# any finding fails.  A MISRA deviation is a line of LINT_MISRA_SUPP, each
+# explained in docs/misra-deviations.md (tests/test_lint.sh checks both say
+# the same; cppcheck reports a suppression that no longer matches).  The
+# clang-tidy checks and their documented exclusions are in LINT_TIDY_FW and
+# LINT_TIDY_HOST.
+CPPCHECK   ?= cppcheck
+CLANG_TIDY ?= clang-tidy
+LINT_PKGS := cppcheck clang-tidy gcovr
+DEPS_PKGS += $(LINT_PKGS)
+FW_LINT_SRCS := $(FW_SRCS) $(TRACE_SRCS) $(addprefix $(PORT)/,gnp_startup.c gnp_mem.c gnp_semihost.c \
+                port_kl02.c port_semihost.c robot_main.c emu_main.c)
+LINT_FW_HDRS := $(addprefix firmware/include/gnp/,gnp_agent.h gnp_assert.h gnp_config.h gnp_control.h \
+                gnp_fixed.h gnp_fuzzy.h gnp_genome.h gnp_reward.h gnp_rng.h gnp_sarsa.h gnp_wheels.h) \
+                $(TRACE)/gnp_trace.h $(TRACE)/gnp_replay.h \
+                $(addprefix $(PORT)/,gnp_genome_select.h gnp_port.h gnp_robot.h gnp_semihost.h)
+# Every host C file: the gnp program's (less the trace format, which is
+# firmware's) and the ziggurat's table writer.
+HOST_LINT_SRCS := $(filter-out $(TRACE_SRCS),$(HOST_SRCS)) host_sim/sim/sim_zig_gen.c
+LINT_MISRA_SUPP := firmware/misra-suppressions.txt
+LINT_TIDY_FW    := firmware/.clang-tidy
+LINT_TIDY_HOST  := host_sim/.clang-tidy
+# The genome the images' mains are checked with: the committed trained one
+# (named from the top of the tree, as the deviations of genomes/*.h are).
+LINT_GENOME_H   := genomes/trained.h
+LINT_FW_DEFS    := -I. -Ifirmware/include -I$(TRACE) -I$(PORT) -DGNP_GENOME_HEADER='"$(LINT_GENOME_H)"'
+CPPCHECK_FLAGS  := --addon=misra --std=c99 --platform=arm32-wchar_t4 $(LINT_FW_DEFS) \
+                   --suppressions-list=$(LINT_MISRA_SUPP) --suppress=missingIncludeSystem \
+                   --enable=style,warning,performance,portability,information --error-exitcode=0 \
+                   --template={file}:{line}:{column}:{severity}:{id}:{message} -q
+TIDY_FW_FLAGS   := --config-file=$(LINT_TIDY_FW) --header-filter='.*/firmware/.*' --quiet -- \
+                   --target=arm-none-eabi -mcpu=cortex-m0plus -mthumb -ffreestanding -std=c99 $(LINT_FW_DEFS)
+TIDY_HOST_FLAGS  = --config-file=$(LINT_TIDY_HOST) --header-filter='.*/host_sim/.*' --quiet -- \
+                   -std=c11 -D_POSIX_C_SOURCE=200809L -pthread $(FW_INC) -Ihost_sim -I$(TRACE) -I$(B)/host \
+                   -DGNP_BUILD_DIR='"$(abspath $(B))"' -DGNP_SOURCE_DIR='"$(CURDIR)"'
+TIDY_CXX_FLAGS  := --config-file=$(LINT_TIDY_HOST) --header-filter='.*/host_sim/.*' --quiet -- \
+                   -std=c++17 -Ihost_sim $(FW_INC)
+LINT_FW_REPORTS   := $(FW_LINT_SRCS:%.c=$(B)/lint/tidy/%.txt)
+LINT_HOST_REPORTS := $(HOST_LINT_SRCS:%.c=$(B)/lint/tidy/%.txt) $(HOST_CXX_SRCS:%.cpp=$(B)/lint/tidy/%.txt)
+LINT_REPORTS := $(B)/lint/cppcheck-firmware.txt $(LINT_FW_REPORTS) $(LINT_HOST_REPORTS)
+TEST_SCRIPTS += tests/test_lint.sh
+TEST_PREREQS += $(LINT_REPORTS) $(B)/lint/flags.sh
+
 # make train's and make reproduce's command lines.
 TRAIN_FLAGS = --preset $(PRESET) $(if $(GENERATIONS),--generations $(GENERATIONS)) \
               $(if $(POPULATION),--population $(POPULATION)) $(if $(SEED),--seed $(SEED)) \
@@ -474,6 +523,7 @@ REPRO_VARS = RESULTS=results/$(RESULTS) GNP=$(GNP) PYTHON=$(PYTHON) GENERATIONS=
 .DEFAULT_GOAL := all
 # Keep intermediate objects (test .o files) so a second make test rebuilds nothing.
 .SECONDARY:
+
 .PHONY: all help deps test unit-test gnp firmware-lib check-nomalloc sizes clean train \
         bench bench-train bench-mpi zig-table sim-plots fuzz firmware emu-test firmware-bench closed-loop reproduce \
         reproduce-quick analysis behaviour study study-quick study-plan study-report arena-plots docs-figures \
@@ -510,6 +560,8 @@ help:
 	@echo "make check-nomalloc  fail if the core uses heap, stdio, floats or mutable globals"
 	@echo "make sizes           agent RAM (sizeof) and the Cortex-M0+ library size"
 	@echo "make fuzz            libFuzzer on every reader and the core (FUZZ_SECONDS FUZZ)"
+	@echo "make lint            cppcheck MISRA C:2012 and clang-tidy on firmware/, clang-tidy on host_sim/"
+	@echo "make coverage        line and branch coverage of firmware/ and host_sim/ (build/coverage/)"
 	@echo "make check-targets   every target above from a fresh clone and an empty build/"
 	@echo "make check-fresh-machine  make test and make train in a fresh Debian 12 chroot (root)"
 	@echo "make install         gnp, gnp.1 and its data under PREFIX (/usr/local), DESTDIR for staging"
@@ -1132,6 +1184,56 @@ sizes: $(B)/host/tools/gnp_sizes $(B)/arm/libgnp.a $(B)/arm/tools/agent_size.o
 docs-figures: deps $(GNP)
 	@B=$(B) MAKE=$(MAKE) $(PYTHON) tests/docs_figures.py --write --build $(B) \
 	    $(if $(filter 1,$(DOCS_FIGURES_TRAIN)),--train)
+
+# ---- lint (docs/lint.md) ------------------------------------------------------------------
+#
+# One report a tool and translation unit; a report holds the tool's
+# findings (none when clean) and a line of its own when the tool itself
+# failed.  tests/lint_summary.sh counts them: make lint fails on any
+# finding, make test counts each tool and tree as a test (tests/test_lint.sh).
+
+# $(call lint_tidy,SOURCE,FLAGS), a recipe line: the report $@ of clang-tidy on SOURCE.
+lint_tidy = mkdir -p $(@D); $(CLANG_TIDY) $(1) $(2) > $@.tmp 2> $@.log; rc=$$?; \
+	    [ $$rc -eq 0 ] || echo "$(1):0:0: error: clang-tidy exited $$rc (see $@.log) [lint-tool]" >> $@.tmp; \
+	    mv $@.tmp $@
+$(B)/lint/cppcheck-firmware.txt: $(FW_LINT_SRCS) $(LINT_FW_HDRS) $(LINT_MISRA_SUPP) $(LINT_GENOME_H) | deps
+	@mkdir -p $(@D)
+	$(call msg,CPPCHECK,firmware)
+	$(Q)$(CPPCHECK) $(CPPCHECK_FLAGS) $(FW_LINT_SRCS) 2> $@.tmp; rc=$$?; \
+	    [ $$rc -eq 0 ] || echo "cppcheck:0:0:error:lint-tool:cppcheck exited $$rc" >> $@.tmp; mv $@.tmp $@
+$(LINT_FW_REPORTS): $(B)/lint/tidy/%.txt: %.c $(LINT_FW_HDRS) $(LINT_TIDY_FW) $(LINT_GENOME_H) | deps
+	$(call msg,TIDY,$<)
+	$(Q)$(call lint_tidy,$<,$(TIDY_FW_FLAGS))
+# A host report is remade when its object is: the object's dependency file
+# knows its headers.
+$(filter-out %/sim_zig_gen.txt %/sim_box2d.txt %/dist_mpi.txt,$(LINT_HOST_REPORTS)): \
+    $(B)/lint/tidy/%.txt: $(B)/host/%.o $(LINT_TIDY_HOST)
+	$(call msg,TIDY,$*.c)
+	$(Q)$(call lint_tidy,$*.c,$(TIDY_HOST_FLAGS))
+$(B)/lint/tidy/host_sim/dist/dist_mpi.txt: $(B)/host/host_sim/dist/dist_mpi.o $(LINT_TIDY_HOST)
+	$(call msg,TIDY,$(MPI_SRCS))
+	$(Q)$(call lint_tidy,$(MPI_SRCS),$(TIDY_HOST_FLAGS) $$(sed -n 1p $(MPI_FLAGS)))
+$(B)/lint/tidy/host_sim/sim/sim_box2d.txt: $(B)/host/host_sim/sim/sim_box2d.o $(LINT_TIDY_HOST)
+	$(call msg,TIDY,$(SIM_CXX_SRCS))
+	$(Q)$(call lint_tidy,$(SIM_CXX_SRCS),$(TIDY_CXX_FLAGS))
+$(B)/lint/tidy/host_sim/sim/sim_zig_gen.txt: host_sim/sim/sim_zig_gen.c $(LINT_TIDY_HOST) | deps
+	$(call msg,TIDY,$<)
+	$(Q)$(call lint_tidy,$<,$(TIDY_HOST_FLAGS))
+
+# The tools and their flags, for tests/test_lint.sh's check that a planted
+# finding is reported (each value quoted for the shell).
+lint_sq = '$(subst ','\'',$(1))'
+$(B)/lint/flags.sh: Makefile
+	@mkdir -p $(@D)
+	$(Q){ for v in CPPCHECK=$(call lint_sq,$(call lint_sq,$(CPPCHECK))) \
+	      CPPCHECK_FLAGS=$(call lint_sq,$(call lint_sq,$(CPPCHECK_FLAGS))) \
+	      CLANG_TIDY=$(call lint_sq,$(call lint_sq,$(CLANG_TIDY))) \
+	      TIDY_FW_FLAGS=$(call lint_sq,$(call lint_sq,$(TIDY_FW_FLAGS))) \
+	      TIDY_HOST_FLAGS=$(call lint_sq,$(call lint_sq,$(TIDY_HOST_FLAGS))); do printf '%s\n' "$$v"; done; } > $@
+
+.PHONY: lint coverage
+lint: deps $(LINT_REPORTS)
+	@tests/lint_summary.sh $(B)/lint
 
 # ---- checks of the build itself (docs/build.md) ---------------------------------------------
 #
