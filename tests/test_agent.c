@@ -256,6 +256,35 @@ static void test_init_rejects_bad_input(void **state)
     bad.epsilon = 0;
     bad.fixed_stages = 4; /* no such stage */
     assert_int_equal(gnp_agent_set_learning(&a, &bad), GNP_ERR_LEARNING_PARAM);
+    bad.fixed_stages = 0;
+    bad.alpha = GNP_P15_ONE + 1;
+    assert_int_equal(gnp_agent_set_learning(&a, &bad), GNP_ERR_LEARNING_PARAM);
+    bad.alpha = 0;
+    bad.gamma = GNP_P15_ONE + 1;
+    assert_int_equal(gnp_agent_set_learning(&a, &bad), GNP_ERR_LEARNING_PARAM);
+    bad.gamma = GNP_P15_ONE; /* 1.0 itself is allowed */
+    assert_int_equal(gnp_agent_set_learning(&a, &bad), GNP_OK);
+}
+
+/* gnp_agent_store_q() writes at most GNP_MAX_NODES nodes whatever the
+ * genome it is given says (the sanitizers would see a write past node[]). */
+static void test_store_q_clamps_the_node_count(void **state)
+{
+    gnp_genome_t g;
+    gnp_genome_t out;
+    gnp_agent_t a;
+    (void)state;
+    build_hand_genome(&g);
+    assert_int_equal(gnp_agent_init(&a, &g, &frozen, 1u, NULL), GNP_OK);
+    a.q_sub[1][0] = 77;
+    a.q_conn[GNP_MAX_NODES - 1][0][0][0] = 55;
+    memset(&out, 0, sizeof out);
+    out.n_nodes = GNP_MAX_NODES + 1;
+    out.node[GNP_MAX_NODES - 1].kind = GNP_NODE_PROCESSING;
+    out.node[1].kind = GNP_NODE_PROCESSING;
+    gnp_agent_store_q(&a, &out);
+    assert_int_equal(out.node[1].sub[0].q, 77);
+    assert_int_equal(out.node[GNP_MAX_NODES - 1].sub[0].branch[0].q[0], 55);
 }
 
 /* Programming errors are GNP_ASSERT failures in this build (gnp_assert.h):
@@ -272,6 +301,7 @@ static void test_programming_errors_assert(void **state)
     assert_int_equal(gnp_agent_init(&a, &g, &frozen, 1u, NULL), GNP_OK);
     expect_assert_failure(gnp_agent_step(&a, NULL, 0));
     expect_assert_failure(gnp_agent_store_q(&a, NULL));
+    expect_assert_failure(gnp_agent_store_q(NULL, &g));
     expect_assert_failure(gnp_agent_observe(NULL, NULL, NULL));
     expect_assert_failure(gnp_agent_set_learning(NULL, &frozen));
     gnp_agent_step(&a, s, 0); /* a good agent steps */
@@ -424,6 +454,7 @@ int main(void)
         cmocka_unit_test(test_two_stage_sarsa_by_hand),
         cmocka_unit_test(test_learning_off_freezes_q),
         cmocka_unit_test(test_init_rejects_bad_input),
+        cmocka_unit_test(test_store_q_clamps_the_node_count),
         cmocka_unit_test(test_programming_errors_assert),
         cmocka_unit_test(test_deterministic_and_seed_dependent),
         cmocka_unit_test(test_fixed_stages_for_ablations),

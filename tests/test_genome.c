@@ -127,6 +127,12 @@ static void test_rejects_function_and_parameter_faults(void **state)
     g.node[2].sub[0].param[GNP_PARAM_ALPHA] = GNP_SENSOR_MAX + 1;
     expect_fault(&g, GNP_ERR_PARAM_RANGE, 2, 0, 0, 0);
     g = good;
+    g.node[2].sub[0].param[GNP_PARAM_BETA] = GNP_SENSOR_MAX + 1;
+    expect_fault(&g, GNP_ERR_PARAM_RANGE, 2, 0, 0, 0);
+    g = good;
+    g.node[2].sub[0].param[GNP_PARAM_ALPHA] = -1;
+    expect_fault(&g, GNP_ERR_PARAM_RANGE, 2, 0, 0, 0);
+    g = good;
     g.node[3].sub[LAST_SUB].param[GNP_PARAM_SPEED] = GNP_SPEED_MAX + 1;
     expect_fault(&g, GNP_ERR_PARAM_RANGE, 3, LAST_SUB, 0, 0);
     g = good;
@@ -180,6 +186,18 @@ static void test_rejects_nonzero_unused_slots(void **state)
     g = good;
     g.node[0].sub[0].q = 1; /* the start node has no Q values */
     expect_fault(&g, GNP_ERR_UNUSED_NONZERO, 0, 0, 0, 0);
+    g = good;
+    g.node[0].sub[0].function = 1; /* nor a function or parameters */
+    expect_fault(&g, GNP_ERR_UNUSED_NONZERO, 0, 0, 0, 0);
+    g = good;
+    g.node[0].sub[0].param[0] = 1;
+    expect_fault(&g, GNP_ERR_UNUSED_NONZERO, 0, 0, 0, 0);
+    g = good;
+    g.node[0].sub[0].param[1] = 1;
+    expect_fault(&g, GNP_ERR_UNUSED_NONZERO, 0, 0, 0, 0);
+    g = good;
+    g.node[0].sub[0].branch[1].q[0] = 1; /* an unused connection's Q */
+    expect_fault(&g, GNP_ERR_UNUSED_NONZERO, 0, 0, 1, 0);
     g = good;
     g.node[0].sub[0].branch[1].target[LAST_CONN] = 1;
     expect_fault(&g, GNP_ERR_UNUSED_NONZERO, 0, 0, 1, LAST_CONN);

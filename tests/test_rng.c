@@ -1,6 +1,8 @@
 /* test_rng.c - the core's xorshift32: known answers, seeding, bounded draws. */
 #include "gnp_test_util.h"
 
+#include <stdbool.h>
+
 #include "gnp/gnp_rng.h"
 
 static void test_known_answers(void **state)
@@ -61,7 +63,64 @@ static void test_below_zero_asserts(void **state)
     (void)state;
     gnp_rng_seed(&r, 1u);
     expect_assert_failure(gnp_rng_below(&r, 0));
+    expect_assert_failure(gnp_rng_below(NULL, 2));
     assert_int_equal(gnp_rng_below(&r, 1), 0);
+}
+
+/* The draws gnp_rng_below(r, n) would make without its cap, counted up to
+ * limit on a copy of r: the first draw and each redraw of a surplus value. */
+static unsigned uncapped_draws(gnp_rng_t r, uint32_t n, unsigned limit)
+{
+    unsigned draws = 0;
+    bool surplus = true;
+    while (surplus && draws < limit) {
+        draws++;
+        if (n <= 0x10000u) {
+            uint32_t m = (gnp_rng_next(&r) >> 16) * n;
+            surplus = (m & 0xFFFFu) < (0x10000u - n) % n;
+        } else {
+            uint64_t m = (uint64_t)gnp_rng_next(&r) * n;
+            surplus = (uint32_t)m < (0u - n) % n;
+        }
+    }
+    return draws;
+}
+
+/* After GNP_RNG_MAX_REDRAWS redraws the last draw is kept, surplus or not:
+ * the work stays bounded.  n just above half of each range (16 and 32
+ * bits) makes about every other draw a surplus one, so a call that reaches
+ * the cap comes within a few thousand. */
+static void test_below_redraws_are_capped(void **state)
+{
+    static const uint32_t ns[] = {0x8001u, 0x80000001u};
+    unsigned t;
+    (void)state;
+    for (t = 0; t < sizeof ns / sizeof ns[0]; t++) {
+        uint32_t n = ns[t];
+        unsigned calls;
+        bool capped = false;
+        gnp_rng_t r;
+        gnp_rng_seed(&r, 7u);
+        for (calls = 0; calls < 100000u && !capped; calls++) {
+            if (uncapped_draws(r, n, GNP_RNG_MAX_REDRAWS + 2u) == GNP_RNG_MAX_REDRAWS + 2u) {
+                gnp_rng_t ref = r;
+                uint32_t x = 0;
+                uint32_t expect;
+                unsigned k;
+                for (k = 0; k <= GNP_RNG_MAX_REDRAWS; k++) {
+                    x = gnp_rng_next(&ref);
+                }
+                expect = n <= 0x10000u ? ((x >> 16) * n) >> 16 : (uint32_t)(((uint64_t)x * n) >> 32);
+                assert_int_equal(gnp_rng_below(&r, n), expect);
+                assert_int_equal(r.state, ref.state); /* 1 + GNP_RNG_MAX_REDRAWS draws, no more */
+                assert_true(expect < n);
+                capped = true;
+            } else {
+                assert_true(gnp_rng_below(&r, n) < n);
+            }
+        }
+        assert_true(capped);
+    }
 }
 
 static void test_below_is_uniform(void **state)
@@ -166,6 +225,7 @@ int main(void)
         cmocka_unit_test(test_seed_scrambles),
         cmocka_unit_test(test_u15_range_and_mean),
         cmocka_unit_test(test_below_zero_asserts),
+        cmocka_unit_test(test_below_redraws_are_capped),
         cmocka_unit_test(test_below_is_uniform),
         cmocka_unit_test(test_below_small_range_uses_the_top_16_bits),
         cmocka_unit_test(test_below_small_range_rejects_the_surplus),
