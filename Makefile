@@ -506,6 +506,28 @@ LINT_REPORTS := $(B)/lint/cppcheck-firmware.txt $(LINT_FW_REPORTS) $(LINT_HOST_R
 TEST_SCRIPTS += tests/test_lint.sh
 TEST_PREREQS += $(LINT_REPORTS) $(B)/lint/flags.sh
 
+# make coverage: the unit tests (TEST_BINS, less the determinism test's
+# -O0/-O2 builds, which are the simulator's tests again) built again in
+# COV_B with gcov's instrumentation at -O0 and without the sanitizers, then
+# gcovr's line and branch coverage of firmware/ and host_sim/ into
+# $(B)/coverage/ (tests/coverage.sh).  It fails below 100 % of the lines or
+# the branches of firmware/src.  COVERAGE=1 is that build's own setting.
+COVERAGE ?= 0
+COV_B    := $(B)/cov
+COV_OUT  := $(B)/coverage
+ifeq ($(COVERAGE),1)
+COV_FLAGS   := --coverage -fprofile-update=atomic -O0
+TEST_CFLAGS := $(filter-out $(SAN),$(TEST_CFLAGS)) $(COV_FLAGS)
+SAN         := $(COV_FLAGS)
+endif
+COV_TEST_BINS = $(filter-out $(B)/sim-O0/% $(B)/sim-O2/%,$(TEST_BINS))
+# What make test measures of it (tests/test_coverage.sh): the core's tests,
+# at both sizes, and the trace test (the control step), which reach every
+# line and branch of firmware/src.
+COV_CORE_BINS = $(CORE_TESTS:%=$(B)/test/tests/test_%) $(CORE_TESTS:%=$(B)/small/tests/test_%) \
+                $(B)/test/tests/test_trace
+TEST_SCRIPTS += tests/test_coverage.sh
+
 # make train's and make reproduce's command lines.
 TRAIN_FLAGS = --preset $(PRESET) $(if $(GENERATIONS),--generations $(GENERATIONS)) \
               $(if $(POPULATION),--population $(POPULATION)) $(if $(SEED),--seed $(SEED)) \
@@ -1234,6 +1256,20 @@ $(B)/lint/flags.sh: Makefile
 .PHONY: lint coverage
 lint: deps $(LINT_REPORTS)
 	@tests/lint_summary.sh $(B)/lint
+
+# ---- coverage (docs/lint.md) ----------------------------------------------------------------
+
+coverage: deps
+	@$(MAKE) --no-print-directory B=$(COV_B) COVERAGE=1 coverage-bins
+	@B=$(COV_B) OUT=$(COV_OUT) tests/coverage.sh $(patsubst $(B)/%,$(COV_B)/%,$(COV_TEST_BINS))
+# The instrumented builds, in COV_B (make coverage and tests/test_coverage.sh
+# run them with COVERAGE=1).
+.PHONY: coverage-bins coverage-core-bins
+coverage-bins: $(COV_TEST_BINS)
+coverage-core-bins: $(COV_CORE_BINS)
+.PHONY: print-coverage-core-bins
+print-coverage-core-bins:
+	@echo $(COV_CORE_BINS)
 
 # ---- checks of the build itself (docs/build.md) ---------------------------------------------
 #
