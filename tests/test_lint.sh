@@ -48,31 +48,32 @@ doc_rows() {
         part == want' "$DOC" | sed -n 's/^| `\([^`]*\)` | `\([^`]*\)` |.*/\1 \2/p' | sort
 }
 
-misra_match() {
-    doc_rows misra > "$tmp/doc"
-    grep -v '^#' "$SUPP" | grep . | sed 's/:/ /' | sort > "$tmp/supp"
-    [ -s "$tmp/doc" ] || { echo "$DOC: no deviation rows found"; return 1; }
-    if ! cmp -s "$tmp/doc" "$tmp/supp"; then
-        echo "$DOC and $SUPP differ (< only in the doc, > only in the suppressions):"
-        diff "$tmp/doc" "$tmp/supp" | grep '^[<>]'
+# same_list DOC_LIST CODE_LIST WHERE: the doc's deviations ($tmp/DOC_LIST)
+# and those the tools are given ($tmp/CODE_LIST, from WHERE) are the same.
+same_list() {
+    [ -s "$tmp/$1" ] || { echo "$DOC: no deviation rows found"; return 1; }
+    if ! cmp -s "$tmp/$1" "$tmp/$2"; then
+        echo "$DOC and $3 differ (< only in the doc, > only in $3):"
+        diff "$tmp/$1" "$tmp/$2" | grep '^[<>]'
         return 1
     fi
-    echo "$(grep -c . "$tmp/doc") deviations, the same in both"
+    echo "$(grep -c . "$tmp/$1") deviations, the same in both"
+}
+
+misra_match() {
+    doc_rows misra > "$tmp/doc-misra"
+    grep -v '^#' "$SUPP" | grep . | sed 's/:/ /' | sort > "$tmp/supp"
+    same_list doc-misra supp "$SUPP"
 }
 
 # The clang-tidy deviations: the checks firmware/.clang-tidy excludes (for
 # all of firmware/) and each NOLINT comment in firmware/ (check, file).
 tidy_match() {
-    doc_rows tidy > "$tmp/doc"
+    doc_rows tidy > "$tmp/doc-tidy"
     { sed -n 's/^ *-\([a-z][a-z0-9.-]*\),\{0,1\}$/\1 firmware\//p' firmware/.clang-tidy
       grep -rno 'NOLINT[A-Z]*([^)]*)' firmware --include='*.[ch]' |
           sed 's/^\([^:]*\):[0-9]*:NOLINT[A-Z]*(\(.*\))$/\2 \1/' | sort -u; } | sort > "$tmp/tidy"
-    if ! cmp -s "$tmp/doc" "$tmp/tidy"; then
-        echo "$DOC and firmware/.clang-tidy + NOLINT differ (< only in the doc, > only in the code):"
-        diff "$tmp/doc" "$tmp/tidy" | grep '^[<>]'
-        return 1
-    fi
-    echo "$(grep -c . "$tmp/doc") clang-tidy deviations, the same in both"
+    same_list doc-tidy tidy "firmware/.clang-tidy + NOLINT"
 }
 
 # Every clang-analyzer check runs on host_sim, and on firmware/.
