@@ -2,7 +2,6 @@
  * the free path or Box2D, IR rays (see sim_world.h). */
 #include "sim/sim_world.h"
 
-#include <assert.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -176,9 +175,8 @@ static int build_grid(sim_world_t *w, double reach)
     }
     /* Two passes: count, then fill. */
     for (c = 0; c < n_cells; c++) {
-        size_t col = c % (size_t)w->gw, row = c / (size_t)w->gw;
-        double cx = w->gx0 + ((double)col + 0.5) * SIM_WORLD_CELL_MM;
-        double cy = w->gy0 + ((double)row + 0.5) * SIM_WORLD_CELL_MM;
+        double cx = w->gx0 + ((double)(c % (size_t)w->gw) + 0.5) * SIM_WORLD_CELL_MM;
+        double cy = w->gy0 + ((double)(c / (size_t)w->gw) + 0.5) * SIM_WORLD_CELL_MM; /* NOLINT(bugprone-integer-division): the cell's row */
         w->cell_first[c] = (uint32_t)total;
         for (k = 0; k < w->n_seg; k++) {
             total += seg_point_distance(&w->seg[k], cx, cy) <= reach + half_diag + GRID_MARGIN_MM;
@@ -191,9 +189,8 @@ static int build_grid(sim_world_t *w, double reach)
     }
     total = 0;
     for (c = 0; c < n_cells; c++) {
-        size_t col = c % (size_t)w->gw, row = c / (size_t)w->gw;
-        double cx = w->gx0 + ((double)col + 0.5) * SIM_WORLD_CELL_MM;
-        double cy = w->gy0 + ((double)row + 0.5) * SIM_WORLD_CELL_MM;
+        double cx = w->gx0 + ((double)(c % (size_t)w->gw) + 0.5) * SIM_WORLD_CELL_MM;
+        double cy = w->gy0 + ((double)(c / (size_t)w->gw) + 0.5) * SIM_WORLD_CELL_MM; /* NOLINT(bugprone-integer-division): the cell's row */
         for (k = 0; k < w->n_seg; k++) {
             if (seg_point_distance(&w->seg[k], cx, cy) <= reach + half_diag + GRID_MARGIN_MM) {
                 w->items[total++] = (uint16_t)k;
@@ -266,8 +263,10 @@ static void build_rays(sim_world_t *w, double *reach)
             r->tmax = SIM_WORLD_RAY_BACK_MM + sim_ir_reach_mm(w->ir) / r->cosa;
             w->sense_reach = fmax(w->sense_reach, hypot(m->x, m->y) + r->tmax - SIM_WORLD_RAY_BACK_MM);
             /* The ray runs from m - b d to m + (tmax - b) d. */
-            px[2 * (size_t)j] = m->x - SIM_WORLD_RAY_BACK_MM * r->dx;
-            py[2 * (size_t)j] = m->y - SIM_WORLD_RAY_BACK_MM * r->dy;
+            /* NOLINTNEXTLINE(bugprone-implicit-widening-of-multiplication-result): j < SIM_IR_RAYS */
+            px[2 * j] = m->x - SIM_WORLD_RAY_BACK_MM * r->dx;
+            /* NOLINTNEXTLINE(bugprone-implicit-widening-of-multiplication-result): j < SIM_IR_RAYS */
+            py[2 * j] = m->y - SIM_WORLD_RAY_BACK_MM * r->dy;
             px[2 * j + 1] = m->x + (r->tmax - SIM_WORLD_RAY_BACK_MM) * r->dx;
             py[2 * j + 1] = m->y + (r->tmax - SIM_WORLD_RAY_BACK_MM) * r->dy;
         }
@@ -535,7 +534,12 @@ static double sensor_value(const sim_world_t *w, int i, const vis_t *vis, const 
     double v = 0.0;
     uint32_t k;
     int j;
-    assert(n_sel > 0); /* seen[0] starts every ray (the caller skips a sensor that sees nothing) */
+    /* seen[0] starts every ray: sim_world_sense() skips a sensor that sees
+     * nothing.  Saying so costs no code here (an assert would, in the hot
+     * loop), and the tests' UB sanitizer checks it. */
+    if (n_sel == 0) {
+        __builtin_unreachable();
+    }
     for (k = 0; k < n_sel; k++) {
         const seg_t *s = vis[sel[k]].s;
         seen_t *e = &seen[k];
