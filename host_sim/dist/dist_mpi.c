@@ -206,13 +206,15 @@ static int send_buf(dist_t *d, const dist_buf_t *b, int dest, int tag, double de
         rc = MPI_Test(&req, &done, MPI_STATUS_IGNORE);
         if (rc == MPI_SUCCESS && !done) {
             if (deadline > 0.0 && now_s() > deadline) {
-                no_answer(d, dest, err, err_len);
+                /* The send stays pending: its receiver is stopped, and the
+                 * broken run ends in MPI_Abort (no_answer). */
+                no_answer(d, dest, err, err_len); /* NOLINT(clang-analyzer-optin.mpi.MPI-Checker): see above */
                 return -1;
             }
             nap(&ns);
         }
     }
-    if (rc != MPI_SUCCESS) {
+    if (rc != MPI_SUCCESS) { /* NOLINT(clang-analyzer-optin.mpi.MPI-Checker): a failed request has nothing to wait for */
         char m[MPI_MAX_ERROR_STRING];
         mpi_message(rc, m, sizeof m);
         snprintf(err, err_len, "%s: lost: sending to it failed: %s", who(d, dest, name, sizeof name), m);
