@@ -26,8 +26,11 @@ report: then the bound would be a guess.  Indirect calls are resolved with
 --indirect CALLER=TARGETS (the image's callbacks; a caller mapped to nothing,
 CALLER=, is declared never to call through its pointer in this image).
 
-Exit status: 0 within budget, 1 over budget or analysis impossible, 2 bad
-arguments.
+A goal (--flash-goal, --ram-goal) is checked like a budget: an image that
+misses it fails, the report says which.
+
+Exit status: 0 within budgets and goals, 1 over one or analysis
+impossible, 2 bad arguments.
 """
 import argparse
 import re
@@ -210,6 +213,12 @@ def main():
             print(line)
             if value > budget:
                 status = 1
+        # The goal is the robot's real limit (docs/firmware.md): missing it
+        # fails the build as surely as the budget, so a change that grows
+        # the image (soft-float helpers from one float) cannot pass.
+        if goal is not None and value > goal:
+            print(f"{args.name}: FAIL: {what} {value} bytes misses the {goal}-byte goal", file=sys.stderr)
+            status = 1
     return status
 
 
