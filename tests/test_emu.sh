@@ -82,10 +82,21 @@ trace extremes emu-rand1 --steps 1000 --seed 4 --epsilon 1 --alpha 1 --gamma 1
 trace ablation emu-rand1 --steps 1000 --seed 5 --fixed-stages 2
 trace empty emu-rand1 --steps 0 --seed 6
 trace other-genome emu-rand2 --steps 2000 --seed 7
-for n in a-learn a-nolearn b-learn extremes ablation empty; do
+# Rates that make exact halves in every rounding of the Sarsa update
+# (gnp_fixed.h, gnp_sarsa.h): alpha 0.5 rounds alpha * delta at an exact
+# half for every odd delta, gamma 0.5 does the same to gamma * Q', 0.25
+# and 0.75 hit the halves of the quarters; gamma 0 makes the target the
+# reward itself, so the extreme rewards saturate the update at both ends.
+# Without them an ARM-only change to how exact negative halves round went
+# unseen (issue 13 defect 9; make mutation shows each is now caught).
+trace halves emu-rand1 --steps 2000 --seed 8 --alpha 0.5 --gamma 0.5
+trace gamma0 emu-rand1 --steps 2000 --seed 9 --epsilon 0.15 --alpha 0.5 --gamma 0
+trace quarters emu-rand2 --steps 2000 --seed 10 --alpha 0.25 --gamma 0.75
+for n in a-learn a-nolearn b-learn extremes ablation empty halves gamma0; do
     compare $n emu-rand1
 done
 compare other-genome emu-rand2
+compare quarters emu-rand2
 # Simulated episodes (gnp record --arena), learning on and off: what a
 # robot would really see, with the simulator's noise and rewards.
 ARENA=$ROOT/host_sim/arenas/training.arena
@@ -241,14 +252,28 @@ done
 rc=$(run_qemu microbit "$ROOT/$B/fw/microbit/t-emu-rand1/replay.elf" missing.trace x.mb)
 [ "$rc" = 1 ] && ok || fail "emulator replay of a missing trace: exit $rc, 1 expected"
 
-# -- the robot image fits its budget with a 61-node genome ---------------------------
+# -- the robot image fits its budget and goals with a 61-node genome -----------------
+# FW_ROBOT_LIMITS: the Makefile's budgets and goals (make emu-test, make test).
 robot=$B/fw/robot/t-emu-rand1
-if "$PYTHON" firmware/tools/fw_report.py --name robot --elf "$robot/robot.elf" --size arm-none-eabi-size \
-    --nm arm-none-eabi-nm --indirect gnp_agent_step= --flash-budget 32768 --ram-budget 4096 \
+if [ -z "${FW_ROBOT_LIMITS:-}" ]; then
+    fail "FW_ROBOT_LIMITS is not set (the robot's budgets: run through make emu-test)"
+# shellcheck disable=SC2086
+elif "$PYTHON" firmware/tools/fw_report.py --name robot --elf "$robot/robot.elf" --size arm-none-eabi-size \
+    --nm arm-none-eabi-nm --indirect gnp_agent_step= $FW_ROBOT_LIMITS \
     "$robot/robot.ci" $(find "$B/fw/robot/firmware" -name '*.ci') >"$dir/report" 2>&1; then
     ok
 else
-    fail "robot image over budget or stack not bounded: $(cat "$dir/report")"
+    fail "robot image over budget or goal, or stack not bounded: $(cat "$dir/report")"
+fi
+# ... and a missed goal fails like a budget: the same image against a 4 KB flash goal.
+if "$PYTHON" firmware/tools/fw_report.py --name robot --elf "$robot/robot.elf" --size arm-none-eabi-size \
+    --nm arm-none-eabi-nm --indirect gnp_agent_step= --flash-budget 32768 --ram-budget 4096 \
+    --flash-goal 4096 --ram-goal 4096 \
+    "$robot/robot.ci" $(find "$B/fw/robot/firmware" -name '*.ci') >"$dir/report" 2>&1 ||
+    ! grep -q "misses the 4096-byte goal" "$dir/report"; then
+    fail "a 4 KB flash goal was not enforced: $(cat "$dir/report")"
+else
+    ok
 fi
 
 # ... and the check bites: the same image against a 4 KB flash budget fails.
