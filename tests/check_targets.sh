@@ -46,6 +46,8 @@ args_of() {
     study) echo "STUDY=quick" ;;
     study-report) echo "STUDY=quick" ;;
     fuzz) echo "FUZZ_SECONDS=2" ;;
+    # Two entries of the catalogue: one the unit tests kill, one (ARM only) make emu-test.
+    mutation) echo "MUTATIONS=agent-wheels-swapped,fixed-neg-half-down-arm" ;;
     # Into a staging directory, never the machine's /usr/local.
     install | uninstall) echo "DESTDIR=$tmp/destdir" ;;
     docs-figures) echo "DOCS_FIGURES_TRAIN=0" ;;

@@ -96,6 +96,8 @@ static void test_median3_filter(void **state)
             }
             assert_int_equal(out[k], want + k);
         }
+        /* The state the header documents: readings so far, up to 2. */
+        assert_int_equal(f.count, t < 2 ? t + 1 : 2);
     }
     /* A single outlier never gets through once two readings agree. */
     gnp_median3_init(&f);
