@@ -2,7 +2,7 @@
 """The sizes and instruction counts the docs quote, from the targets that measure them.
 
 docs_figures.py runs the measuring targets (make firmware, make sizes, make
-firmware-bench, make bench's callgrind part; with --train also make
+firmware-bench, make bench's callgrind part, make soak; with --train also make
 bench-train) and one callgrind run of a small training, keeps their output
 in B/docs-figures/, reads the figures from it and renders every marked block
 of the docs,
@@ -34,14 +34,15 @@ import subprocess
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-DOCS = ["README.md", "docs/firmware.md", "docs/simulator.md", "docs/algorithm.md", "docs/training.md"]
+DOCS = ["README.md", "docs/firmware.md", "docs/simulator.md", "docs/algorithm.md", "docs/training.md",
+        "docs/testing.md"]
 BENCH_FIGURES = "docs/bench-figures.txt"
 BLOCK = re.compile(r"^<!-- figures:([a-z0-9-]+) \(make docs-figures writes this block; do not edit\) -->\n"
                    r"(.*?)^<!-- /figures -->$", re.M | re.S)
 # The scale every figure is measured at: fixed here, so that a variable in
 # the caller's environment cannot change a figure.
 MAKE_VARS = {"GENOME": "trained", "FW_BENCH_STEPS": "20000", "BENCH_EPISODES": "20",
-             "BENCH_CG_EPISODES": "50", "BENCH_TRAIN_GENERATIONS": "200"}
+             "BENCH_CG_EPISODES": "50", "BENCH_TRAIN_GENERATIONS": "200", "SOAK_STEPS": "10000000"}
 PARTS = ["sensing", "noise", "motion", "box2d", "agent", "rest", "total"]
 # Callgrind's counts repeat exactly run to run, but not from one checkout to
 # another: the length of the paths in the process's arguments and
@@ -130,6 +131,14 @@ def read_sizes(text):
     return s
 
 
+def read_soak(text):
+    """make soak: its summary lines (counts only, deterministic), as printed."""
+    lines = [ln for ln in text.splitlines() if ln.startswith("soak: ")]
+    if not lines or lines[-1] != "soak: ok":
+        raise Failed("make soak: no 'soak: ok' line")
+    return lines
+
+
 def read_firmware_bench(text):
     rows = {}
     machines = "|".join(BENCH_MACHINES)
@@ -195,7 +204,7 @@ def measure_trainer(b, outdir):
 def measure(b, train, outdir):
     os.makedirs(outdir, exist_ok=True)
     fig = {"firmware": read_firmware(make("firmware", b, outdir)),
-           "sizes": read_sizes(make("sizes", b, outdir))}
+           "sizes": read_sizes(make("sizes", b, outdir)), "soak": read_soak(make("soak", b, outdir))}
     fig["fwbench"], fig["riscv"] = read_firmware_bench(make("firmware-bench", b, outdir))
     split, fig["shares"] = read_bench(make("bench", b, outdir))
     committed = read_committed_bench(os.path.join(ROOT, BENCH_FIGURES))
@@ -341,10 +350,14 @@ def block_trainer_overhead(f):
             "checkpoint, loading)."]
 
 
+def block_soak(f):
+    return ["```"] + f["soak"] + ["```"]
+
+
 BLOCKS = {"firmware-images": block_firmware_images, "firmware-bench": block_firmware_bench,
           "riscv": block_riscv, "core-sizes": block_core_sizes,
           "readme-sizes": block_readme_sizes, "bench-parts": block_bench_parts,
-          "trainer-overhead": block_trainer_overhead}
+          "trainer-overhead": block_trainer_overhead, "soak": block_soak}
 
 
 def bench_figures_text(f):
