@@ -102,6 +102,13 @@ FUZZ              ?= $(FUZZ_HARNESSES)
 # make test's bounded pass: inputs each harness generates after replaying
 # its seed corpus and regression files.
 FUZZ_TEST_RUNS    ?= 2000
+# make mutation (tests/mutate.py): MUTATIONS=id,id,... runs those entries
+# of the catalogue only (empty: all of them); MUTATION_JOBS is make -j of
+# each rebuild.
+MUTATIONS     ?=
+MUTATION_JOBS ?= 2
+# make soak (tests/soak_agent.c): the agent's steps under adversarial input.
+SOAK_STEPS    ?= 10000000
 # make docs-figures: 0 keeps the trainer's figures (make bench-train, about
 # 6 minutes) as docs/bench-figures.txt has them instead of measuring them.
 DOCS_FIGURES_TRAIN ?= 1
@@ -370,6 +377,10 @@ FW_FLASH_BUDGET := 32768
 FW_RAM_BUDGET   := 4096
 FW_FLASH_GOAL   := 8192
 FW_RAM_GOAL     := 2048
+# fw_report.py fails an image over a budget or missing a goal; the robot
+# image's report and tests/test_emu.sh check these.
+FW_ROBOT_LIMITS := --flash-budget $(FW_FLASH_BUDGET) --ram-budget $(FW_RAM_BUDGET) \
+                   --flash-goal $(FW_FLASH_GOAL) --ram-goal $(FW_RAM_GOAL)
 RV_FLAGS := $(STRICT) -march=rv32imc -mabi=ilp32 -Os -ffreestanding -nostdlib -ffunction-sections \
             -fdata-sections $(FW_INC)
 
@@ -400,6 +411,15 @@ EMU_TEST_PREREQS := $(GNP) $(FW_REPORT) \
 BENCH_IMAGES        := $(foreach g,emu-rand1 emu-worst,$(foreach t,$(FW_EMU_TARGETS),$(B)/fw/$(t)/t-$(g)/bench.elf))
 GENOME_BENCH_IMAGES := $(foreach t,$(FW_EMU_TARGETS),$(B)/fw/$(t)/g-$(GENOME)/bench.elf)
 RV_OBJS             := $(FW_SRCS:%.c=$(B)/rv32/%.o) $(B)/rv32/$(PORT)/gnp_mem.o
+# What make check-nomalloc scans besides the core: every object of every
+# image, on its own processor (ARM, RV32), each kind of main included (the
+# robot's, with and without the median filter; the replay's and the
+# benchmark's), compiled with the tests' genome.  The images of other
+# genomes differ from these by the genome's const data only.
+FW_CHECK_MAINS := $(B)/fw/robot/t-emu-rand1/robot.o $(B)/fw/robotemu/t-emu-rand1/robot.o \
+                  $(B)/fw/robotemu/t-emu-rand1-median3/robot.o \
+                  $(foreach t,$(FW_EMU_TARGETS),$(B)/fw/$(t)/t-emu-rand1/replay.o $(B)/fw/$(t)/t-emu-rand1/bench.o)
+FW_CHECK_OBJS  := $(foreach t,$(FW_TARGETS),$(FW_SRCS_$(t):%.c=$(B)/fw/$(t)/%.o)) $(FW_CHECK_MAINS)
 
 # ---- tests --------------------------------------------------------------------------
 #
@@ -420,6 +440,11 @@ GA_TEST_BINS  := $(GA_TESTS:%=$(B)/test/tests/test_%)
 DIST_TEST_BINS := $(DIST_TESTS:%=$(B)/test/tests/test_%)
 SIM_DET_TEST  := tests/test_sim_determinism.o tests/gnp_test_util.o
 
+# The soak (tests/soak_agent.c): make test's short pass with the
+# sanitizers and the core's asserts; make soak's SOAK_STEPS at -O2.
+SOAK_TEST     := $(B)/test/tests/soak_agent
+SOAK          := $(B)/host/tools/soak_agent
+
 # The core's tests, again against the small-limits core; the simulator's,
 # with the determinism test also at -O0 and at -O2 (the gnp program's
 # objects: all three must give the same golden trace hash); genome files;
@@ -427,8 +452,10 @@ SIM_DET_TEST  := tests/test_sim_determinism.o tests/gnp_test_util.o
 TEST_BINS := $(CORE_TESTS:%=$(B)/test/tests/test_%) $(CORE_TESTS:%=$(B)/small/tests/test_%) \
              $(SIM_TEST_BINS) $(B)/sim-O0/tests/test_sim_determinism \
              $(B)/sim-O2/tests/test_sim_determinism \
-             $(IO_TEST_BINS) $(GA_TEST_BINS) $(DIST_TEST_BINS) $(B)/test/tests/test_trace $(B)/test/tests/test_port_kl02
-# The no-malloc check bites; gnp run / bench and the plot scripts; one
+             $(IO_TEST_BINS) $(GA_TEST_BINS) $(DIST_TEST_BINS) $(B)/test/tests/test_trace $(B)/test/tests/test_port_kl02 \
+             $(SOAK_TEST)
+# The no-malloc check bites (a float in the robot's main fails it and the
+# robot's flash goal, on a scratch copy); gnp run / bench and the plot scripts; one
 # flag vocabulary across every command's --help, the manual page and
 # docs/cli.md, old spellings, the error path; every bad input of
 # docs/errors.md with its exit status and message;
@@ -439,7 +466,8 @@ TEST_BINS := $(CORE_TESTS:%=$(B)/test/tests/test_%) $(CORE_TESTS:%=$(B)/small/te
 # gnp from unrelated directories (resume included); the study's report on a fixed
 # results directory (tests/data/study_small), and its driver: the plan,
 # --list, refusals, shards, an interrupted run resumed; the shard a
-# process of a distributed study takes from its launcher (mpirun included).
+# process of a distributed study takes from its launcher (mpirun included);
+# the mutation catalogue matches the sources and a sample of it is killed.
 TEST_SCRIPTS := tests/test_check_nomalloc.sh tests/test_sim_cli.sh tests/test_cli_flags.sh tests/test_errors.sh \
                 tests/test_arenas.sh \
                 tests/test_io_export_header.sh \
@@ -448,7 +476,7 @@ TEST_SCRIPTS := tests/test_check_nomalloc.sh tests/test_sim_cli.sh tests/test_cl
                 tests/test_emu.sh tests/test_closed_loop.sh tests/test_analysis.sh tests/test_eval_cli.sh \
                 tests/test_install.sh \
                 tests/test_study_report.sh tests/test_study_driver.sh tests/test_fuzz.sh \
-                tests/test_shard.sh tests/test_docs_figures.sh
+                tests/test_shard.sh tests/test_docs_figures.sh tests/test_mutation.sh
 # make test-cluster's: several hosts in network namespaces, and Slurm.
 CLUSTER_TESTS := tests/test_cluster_netns.sh tests/test_cluster_slurm.sh
 # The exported-header check compiles a header with the core's own flags,
@@ -527,6 +555,20 @@ COV_TEST_BINS = $(filter-out $(B)/sim-O0/% $(B)/sim-O2/%,$(TEST_BINS))
 COV_CORE_BINS = $(CORE_TESTS:%=$(B)/test/tests/test_%) $(CORE_TESTS:%=$(B)/small/tests/test_%) \
                 $(B)/test/tests/test_trace
 TEST_SCRIPTS += tests/test_coverage.sh
+# make mutation's two stages (tests/mutate.py): the core's unit tests, the
+# small-limits build's, the robot port's and the trace's, and the soak's
+# short run; then make emu-test, whose prerequisites are built first so
+# that a mutation which does not compile is told apart from one a test
+# kills.
+MUTATION_UNIT_TESTS := $(CORE_TESTS:%=$(B)/test/tests/test_%) $(CORE_TESTS:%=$(B)/small/tests/test_%) \
+                       $(B)/test/tests/test_port_kl02 $(B)/test/tests/test_trace $(SOAK_TEST)
+MUTATION_ENV = B=$(B) MAKE=$(MAKE) MUTATION_JOBS=$(MUTATION_JOBS) \
+               MUTATION_UNIT_TESTS="$(MUTATION_UNIT_TESTS)" MUTATION_EMU_PREREQS="$(EMU_TEST_PREREQS)"
+
+# What the scripts get besides B, PYTHON and QEMU: the robot's budgets
+# (tests/test_emu.sh), and mutate.py's lists for its sample
+# (tests/test_mutation.sh).
+TEST_SCRIPT_ENV = FW_ROBOT_LIMITS="$(FW_ROBOT_LIMITS)" MUTATION_UNIT_TESTS="$(MUTATION_UNIT_TESTS)"
 
 # make train's and make reproduce's command lines.
 TRAIN_FLAGS = --preset $(PRESET) $(if $(GENERATIONS),--generations $(GENERATIONS)) \
@@ -549,7 +591,7 @@ REPRO_VARS = RESULTS=results/$(RESULTS) GNP=$(GNP) PYTHON=$(PYTHON) GENERATIONS=
 .PHONY: all help deps test unit-test gnp firmware-lib check-nomalloc sizes clean train \
         bench bench-train bench-mpi zig-table sim-plots fuzz firmware emu-test firmware-bench closed-loop reproduce \
         reproduce-quick analysis behaviour study study-quick study-plan study-report arena-plots docs-figures \
-        check-targets check-fresh-machine install uninstall test-cluster
+        check-targets check-fresh-machine install uninstall test-cluster mutation soak
 
 all: firmware-lib gnp
 
@@ -579,11 +621,13 @@ help:
 	@echo "make sim-plots       the simulator's documentation figures"
 	@echo "make arena-plots     every arena with its start poses (docs/img/arenas.png)"
 	@echo "make firmware-lib    the core for the host and for Cortex-M0+, with sizes"
-	@echo "make check-nomalloc  fail if the core uses heap, stdio, floats or mutable globals"
+	@echo "make check-nomalloc  fail if the core or any firmware image uses heap, stdio or floats (core: globals)"
 	@echo "make sizes           agent RAM (sizeof) and the Cortex-M0+ library size"
 	@echo "make fuzz            libFuzzer on every reader and the core (FUZZ_SECONDS FUZZ)"
 	@echo "make lint            cppcheck MISRA C:2012 and clang-tidy on firmware/, clang-tidy on host_sim/"
 	@echo "make coverage        line and branch coverage of firmware/ and host_sim/ (build/coverage/)"
+	@echo "make mutation        mutate the core one change at a time; every one must fail a test (1 h; MUTATIONS)"
+	@echo "make soak            the agent for SOAK_STEPS (10^7) steps of adversarial sensors and rewards, checked"
 	@echo "make check-targets   every target above from a fresh clone and an empty build/"
 	@echo "make check-fresh-machine  make test and make train in a fresh Debian 12 chroot (root)"
 	@echo "make install         gnp, gnp.1 and its data under PREFIX (/usr/local), DESTDIR for staging"
@@ -637,11 +681,17 @@ firmware-lib: $(B)/host/libgnp.a $(B)/arm/libgnp.a
 	@$(ARM_SIZE) -t $(B)/arm/libgnp.a | awk 'NR==1 || /TOTALS/'
 
 # Heap, stdio, soft-float routines and writable file-scope data are all
-# forbidden in the core (tests/check_nomalloc.sh says how they are found).
-check-nomalloc: $(B)/host/libgnp.a $(B)/arm/libgnp.a
+# forbidden in the core (tests/check_nomalloc.sh says how they are found);
+# heap, stdio and soft float in every object of every firmware image too,
+# each scanned with its own processor's nm (x86 does floating point
+# inline, so only the targets' objects show it as a libgcc call).
+check-nomalloc: $(B)/host/libgnp.a $(B)/arm/libgnp.a $(FW_CHECK_OBJS)
 	$(Q)tests/check_nomalloc.sh $(ARM_NM) $(B)/arm/libgnp.a
 	$(Q)tests/check_nomalloc.sh $(NM) $(B)/host/libgnp.a
-	@echo "check-nomalloc: ok (no heap, stdio, floating point or mutable globals in the core)"
+	$(Q)$(foreach t,$(FW_TARGETS),tests/check_nomalloc.sh --image $(FW_NM_$(t)) \
+	    $(filter $(B)/fw/$(t)/%,$(FW_CHECK_OBJS)) &&) true
+	@echo "check-nomalloc: ok (no heap, stdio, floating point or mutable globals in the core;" \
+	    "no heap, stdio or floating point in the $(words $(FW_CHECK_OBJS)) objects of the firmware images)"
 
 # ---- tests ----------------------------------------------------------------------------
 
@@ -652,6 +702,21 @@ $(B)/small/tests/test_%: $(B)/small/tests/test_%.o $(B)/small/tests/gnp_test_uti
 	$(call msg,LINK,$@)
 	$(Q)$(CC) $(SAN) $^ $(CMOCKA_LIBS) -lm -o $@
 
+# make soak: the agent for SOAK_STEPS steps of adversarial sensors and
+# rewards, every step checked (tests/soak_agent.c says what); make test
+# runs 10^6 of them under the sanitizers (about 2 s), make soak 10^7 at
+# -O2 (about 5 s on a shared core).
+$(SOAK): $(B)/host/tests/soak_agent.o $(B)/host/tests/gnp_test_util.o $(B)/host/libgnp.a
+	@mkdir -p $(@D)
+	$(call msg,LINK,$@)
+	$(Q)$(CC) $^ $(CMOCKA_LIBS) -lm -o $@
+$(B)/host/tests/%.o: HOST_CFLAGS += -Itests -Ihost_sim -Wno-missing-prototypes
+$(SOAK_TEST): $(B)/test/tests/soak_agent.o $(B)/test/tests/gnp_test_util.o $(B)/test/libgnp.a
+	$(call msg,LINK,$@)
+	$(Q)$(CC) $(SAN) $^ $(CMOCKA_LIBS) -lm -o $@
+soak: deps $(SOAK)
+	$(Q)$(SOAK) --steps $(SOAK_STEPS)
+
 # Test files are not held to the core's strict prototype rules (cmocka's
 # test functions are static; its headers need stdarg/setjmp first).
 $(B)/test/tests/%.o: TEST_CFLAGS += -Itests -Ihost_sim -Wno-missing-prototypes
@@ -661,7 +726,8 @@ $(B)/small/tests/%.o: TEST_CFLAGS += -Itests -Ihost_sim -Wno-missing-prototypes
 unit-test: $(TEST_BINS) $(TEST_PREREQS)
 
 test: deps unit-test check-nomalloc sizes
-	@B=$(B) PYTHON=$(PYTHON) QEMU=$(QEMU) QEMU_RV32=$(QEMU_RV32) tests/run.sh $(TEST_BINS) $(TEST_SCRIPTS)
+	@B=$(B) PYTHON=$(PYTHON) QEMU=$(QEMU) QEMU_RV32=$(QEMU_RV32) $(TEST_SCRIPT_ENV) \
+	  tests/run.sh $(TEST_BINS) $(TEST_SCRIPTS)
 
 # make test-cluster (docs/cluster.md), as root, not part of make test (about
 # 2 minutes on 2 busy cores): three hosts made of network namespaces
@@ -1005,8 +1071,7 @@ $(B)/fw/$(1)/$(2)/$(4).elf: $(B)/fw/$(1)/$(2)/$(4).o $$(FW_SRCS_$(1):%.c=$(B)/fw
 $(B)/fw/$(1)/$(2)/$(4).report: $(B)/fw/$(1)/$(2)/$(4).elf $(FW_REPORT)
 	$$(Q)$(PYTHON) $(FW_REPORT) --name "$(1) ($(FW_CPU_$(1)), $(4), $(2))" --elf $$< \
 	    --size $$(FW_SIZE_$(1)) --nm $$(FW_NM_$(1)) $(FW_INDIRECT_$(4)) \
-	    $(if $(filter robot,$(1)),--flash-budget $(FW_FLASH_BUDGET) --ram-budget $(FW_RAM_BUDGET) \
-	        --flash-goal $(FW_FLASH_GOAL) --ram-goal $(FW_RAM_GOAL)) \
+	    $(if $(filter robot,$(1)),$(FW_ROBOT_LIMITS)) \
 	    $$(@:.report=.ci) $$(FW_SRCS_$(1):%.c=$(B)/fw/$(1)/%.ci) > $$@.tmp || \
 	    { cat $$@.tmp; rm -f $$@.tmp; exit 1; }
 	$$(Q)mv $$@.tmp $$@
@@ -1084,7 +1149,16 @@ firmware: deps
 	@cat $(FW_REPORTS)
 
 emu-test: deps $(EMU_TEST_PREREQS)
-	@B=$(B) QEMU=$(QEMU) QEMU_RV32=$(QEMU_RV32) PYTHON=$(PYTHON) tests/test_emu.sh
+	@B=$(B) QEMU=$(QEMU) QEMU_RV32=$(QEMU_RV32) PYTHON=$(PYTHON) FW_ROBOT_LIMITS="$(FW_ROBOT_LIMITS)" tests/test_emu.sh
+
+# make mutation (docs/testing.md): every mutation of tests/mutate.py's
+# catalogue, one at a time on a temporary copy of the tree (this tree is
+# never written), must be killed by the core's unit tests or by make
+# emu-test; it prints the kill rate.  Each mutation rebuilds what it
+# touches: about an hour on 2 shared cores, so it is not part of make test
+# (which checks the catalogue's patterns and kills a sample of 3).
+mutation: deps $(MUTATION_UNIT_TESTS) $(EMU_TEST_PREREQS)
+	@$(MUTATION_ENV) nice -n 10 $(PYTHON) tests/mutate.py $(if $(MUTATIONS),--only $(MUTATIONS))
 
 # make closed-loop: GENOME's robot firmware (robot_main.c on the emulated
 # board of port_semihost.c) chooses the wheel speeds of a
