@@ -20,6 +20,12 @@ static void test_membership_at_the_corners(void **state)
     assert_int_equal(gnp_fuzzy_mu(0, 0, 1), 0);
     assert_int_equal(gnp_fuzzy_mu(1, 0, 1), 32768);
     assert_int_equal(gnp_fuzzy_mu(1023, 1022, 1023), 32768);
+    /* Above 1023 a value reads as 1023, also on a ramp that reaches past
+     * it: ceil(1023 * 32768 / 2046) = 16384, whatever the value. */
+    assert_int_equal(gnp_fuzzy_mu(1023, 0, 2046), 16384);
+    assert_int_equal(gnp_fuzzy_mu(1024, 0, 2046), 16384);
+    assert_int_equal(gnp_fuzzy_mu(1500, 0, 2046), 16384);
+    assert_int_equal(gnp_fuzzy_mu(65535, 0, 2046), 16384);
 }
 
 static void test_membership_against_double(void **state)
