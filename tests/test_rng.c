@@ -2,6 +2,7 @@
 #include "gnp_test_util.h"
 
 #include <stdbool.h>
+#include <string.h>
 
 #include "gnp/gnp_rng.h"
 
@@ -218,6 +219,90 @@ static void test_below_rejects_the_surplus(void **state)
     fail_msg("no probe state found");
 }
 
+/* The state whose next output is x: xorshift32 is a bijection, undone
+ * step by step (each y = x ^ (x << k) is solved for x by repeating
+ * x = y ^ (x << k), which fixes k more bits each time). */
+static uint32_t unshift_left(uint32_t y, unsigned k)
+{
+    uint32_t x = y;
+    unsigned i;
+    for (i = 0; i < 32u / k; i++) {
+        x = y ^ (x << k);
+    }
+    return x;
+}
+
+static uint32_t unshift_right(uint32_t y, unsigned k)
+{
+    uint32_t x = y;
+    unsigned i;
+    for (i = 0; i < 32u / k; i++) {
+        x = y ^ (x >> k);
+    }
+    return x;
+}
+
+static uint32_t state_before(uint32_t x)
+{
+    return unshift_left(unshift_right(unshift_left(x, 5), 17), 13);
+}
+
+static void test_below_accepts_exactly_the_unbiased_draws(void **state)
+{
+    /* Every top half t of a first draw, for several n: the draw is kept
+     * (one step of the generator) for exactly 2^16 - (2^16 mod n) values of
+     * t, and those give each result exactly floor(2^16 / n) times: Lemire's
+     * rejection is exact, not approximately uniform. */
+    static const uint32_t ns[] = {2u, 3u, 1000u, 32769u, 40000u, 65535u};
+    static uint32_t counts[65536];
+    size_t i;
+    (void)state;
+    for (i = 0; i < sizeof ns / sizeof ns[0]; i++) {
+        uint32_t n = ns[i], t, kept = 0, v;
+        memset(counts, 0, sizeof counts);
+        for (t = 0; t < 65536u; t++) {
+            uint32_t x = (t << 16) | 0x5a5au;
+            gnp_rng_t r;
+            r.state = state_before(x);
+            assert_int_equal(gnp_rng_next(&r), x); /* the inverse is right */
+            r.state = state_before(x);
+            v = gnp_rng_below(&r, n);
+            if (r.state == x) { /* one draw: the first was kept */
+                assert_int_equal(v, (t * n) >> 16);
+                counts[v]++;
+                kept++;
+            }
+        }
+        assert_int_equal(kept, 65536u - 65536u % n);
+        for (v = 0; v < n; v++) {
+            assert_int_equal(counts[v], 65536u / n);
+        }
+    }
+}
+
+static void test_below_redraws_at_most_eight_times(void **state)
+{
+    /* n = 32769 rejects about half of all draws, so runs of 9 rejections
+     * are common in 200,000 calls: the header's bound (at most 8 redraws,
+     * leaving a bias below (n / 2^16)^8) must be reached and never passed. */
+    unsigned most = 0;
+    uint32_t k;
+    (void)state;
+    for (k = 0; k < 200000u; k++) {
+        gnp_rng_t r, step;
+        unsigned draws = 0;
+        gnp_rng_seed(&r, k);
+        step = r;
+        (void)gnp_rng_below(&r, 32769u);
+        while (step.state != r.state && draws < 100u) {
+            (void)gnp_rng_next(&step);
+            draws++;
+        }
+        most = draws > most ? draws : most;
+    }
+    assert_int_equal(most, 1 + 8);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -230,6 +315,8 @@ int main(void)
         cmocka_unit_test(test_below_small_range_uses_the_top_16_bits),
         cmocka_unit_test(test_below_small_range_rejects_the_surplus),
         cmocka_unit_test(test_below_rejects_the_surplus),
+        cmocka_unit_test(test_below_accepts_exactly_the_unbiased_draws),
+        cmocka_unit_test(test_below_redraws_at_most_eight_times),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
