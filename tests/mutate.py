@@ -12,9 +12,12 @@ to the tree itself) and runs the tests against each:
   2. if they all pass, `make emu-test`: the host replay and the four
      emulated processors, byte for byte.
 
-A mutation is killed when a test fails (or hangs past its timeout); one
-that no test notices survives, and the run fails.  A mutation that does
-not compile is an error of the catalogue, not a kill.  The unmutated copy
+A mutation is killed when a test fails (or hangs past its timeout), or
+when the build's own checks reject it (the build writes the tests'
+genomes and exports them with gnp, both of which validate every genome
+through the core); one that no test notices survives, and the run fails.
+A mutation that does not compile is an error of the catalogue, not a
+kill.  The unmutated copy
 must pass everything first, else every mutation would be "killed" for
 nothing.
 
@@ -43,6 +46,7 @@ catalogue error or a failing baseline, 2 bad arguments.
 """
 import argparse
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -232,7 +236,7 @@ CATALOGUE = [
     M("reward-sum-is-diff", REWARD, "int sum = r + l;", "int sum = r - l;", "speed sum replaced by difference"),
     M("reward-diff-sign", REWARD, "l - r", "r - l",
       "negative speed difference not made absolute (reads before the table)"),
-    M("reward-table-entry", REWARD, "838861, 651286", "838861, 651287", "one straightness entry off by one"),
+    M("reward-table-swap", REWARD, "573590, 513971", "513971, 573590", "two straightness entries swapped"),
     M("reward-shift", REWARD, "24 - GNP_Q12_FRAC_BITS", "23 - GNP_Q12_FRAC_BITS", "reward doubled"),
     M("reward-median-count", REWARD, "f->count < 2u", "f->count < 3u",
       "the filter's reading count runs to 3"),
@@ -289,6 +293,10 @@ EQUIVALENT = [
      "for n = 2^16 both paths return the draw's top 16 bits and neither rejects (threshold 0)"),
     (M("rng-below-surplus-guard", RNG, "(m & 0xFFFFu) < n", "(m & 0xFFFFu) <= n", "guard of the threshold"),
      "the guard only skips computing the threshold, which is below n: low halves equal to n are never rejected"),
+    (M("reward-table-entry-d1", REWARD, "838861, 651286", "838861, 651287", "the d = 1 entry off by one"),
+     "an entry is Q.24 and the reward Q.12: one unit moves s * entry by |s| <= 20 of 4096, and for none of the "
+     "21 entries, either way, does that cross a rounding half for any speed pair (computed for all 441): "
+     "the same rewards"),
     (M("reward-median-lo", REWARD, "c <= lo", "c < lo", "median when c equals the lower"),
      "c = lo returns lo either way (the second test gives c or hi, and c >= hi only when lo = hi = c)"),
     (M("fuzzy-mu-beta-strict", FUZZY, "<= beta)", "< beta)", "x = beta reaches the division"),
@@ -360,17 +368,34 @@ class Runner:
     def make_cmd(self, *targets):
         return [self.make, "--no-print-directory", f"-j{self.jobs}", "B=build", *keep_version(self.copy), *targets]
 
-    def verdict(self):
-        """'pass', 'build' (did not compile) or the name of the first test that failed."""
-        if not run(self.make_cmd(*self.unit_tests), self.copy, self.log, 1800):
+    def build(self, targets):
+        """None when make built the targets; 'build' when a compiler rejected
+        the mutation; else the build's own check that failed on it (the
+        build runs the programs that write and export the tests' genomes,
+        and those check every genome through the core)."""
+        start = os.path.getsize(self.log) if os.path.exists(self.log) else 0
+        if run(self.make_cmd(*targets), self.copy, self.log, 1800):
+            return None
+        with open(self.log, encoding="utf-8", errors="replace") as f:
+            f.seek(start)
+            out = f.read()
+        if re.search(r": (fatal )?error:", out):
             return "build"
+        return "the build (genome writer / gnp export)"
+
+    def verdict(self):
+        """'pass', 'build' (did not compile) or the name of the first check that failed."""
+        failed = self.build(self.unit_tests)
+        if failed:
+            return failed
         for t in self.unit_tests:
             if not run([os.path.join(self.copy, t)], self.copy, self.log, self.timeout):
                 return os.path.basename(t)
         if self.unit_only:
             return "pass"
-        if not run(self.make_cmd(*self.emu_prereqs), self.copy, self.log, 1800):
-            return "build"
+        failed = self.build(self.emu_prereqs)
+        if failed:
+            return failed
         if not run(self.make_cmd("emu-test"), self.copy, self.log, 1800):
             return "emu-test"
         return "pass"

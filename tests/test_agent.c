@@ -264,6 +264,23 @@ static void test_init_rejects_bad_input(void **state)
     assert_int_equal(gnp_agent_set_learning(&a, &bad), GNP_ERR_LEARNING_PARAM);
     bad.gamma = GNP_P15_ONE; /* 1.0 itself is allowed */
     assert_int_equal(gnp_agent_set_learning(&a, &bad), GNP_OK);
+    {
+        /* Each rate: 1.0 accepted, one step above it (2^-15) rejected. */
+        gnp_p15_t *rates[3];
+        gnp_learning_t L = frozen;
+        int k;
+        rates[0] = &L.epsilon;
+        rates[1] = &L.alpha;
+        rates[2] = &L.gamma;
+        for (k = 0; k < 3; k++) {
+            L = frozen;
+            *rates[k] = (gnp_p15_t)GNP_P15_ONE;
+            assert_int_equal(gnp_agent_set_learning(&a, &L), GNP_OK);
+            *rates[k] = (gnp_p15_t)(GNP_P15_ONE + 1u);
+            assert_int_equal(gnp_agent_set_learning(&a, &L), GNP_ERR_LEARNING_PARAM);
+            assert_int_equal(gnp_agent_init(&a, &g, &L, 1u, &f), GNP_ERR_LEARNING_PARAM);
+        }
+    }
 }
 
 /* gnp_agent_store_q() writes at most GNP_MAX_NODES nodes whatever the
@@ -285,6 +302,44 @@ static void test_store_q_clamps_the_node_count(void **state)
     gnp_agent_store_q(&a, &out);
     assert_int_equal(out.node[1].sub[0].q, 77);
     assert_int_equal(out.node[GNP_MAX_NODES - 1].sub[0].branch[0].q[0], 55);
+}
+
+/* store_q writes Q values only: the start node has none, so whatever its
+ * slots hold in the destination stays (header: "Only the Q values are
+ * written"). */
+static void test_store_q_leaves_the_start_node(void **state)
+{
+    gnp_genome_t g, out;
+    gnp_agent_t a;
+    gnp_learning_t L = {32768, 32768, 32768, true, 0};
+    uint16_t s[GNP_SENSORS] = {400, 0, 900, 0, 100, 0, 700, 0};
+    unsigned ip, q, r;
+    int k;
+    (void)state;
+    build_hand_genome(&g);
+    assert_int_equal(gnp_agent_init(&a, &g, &L, 3u, NULL), GNP_OK);
+    for (k = 0; k < 50; k++) {
+        gnp_agent_step(&a, s, 4096);
+    }
+    out = g;
+    for (ip = 0; ip < GNP_SUBNODES; ip++) {
+        out.node[0].sub[ip].q = 1234;
+        for (q = 0; q < GNP_BRANCHES; q++) {
+            for (r = 0; r < GNP_CONNECTIONS; r++) {
+                out.node[0].sub[ip].branch[q].q[r] = -1234;
+            }
+        }
+    }
+    gnp_agent_store_q(&a, &out);
+    for (ip = 0; ip < GNP_SUBNODES; ip++) {
+        assert_int_equal(out.node[0].sub[ip].q, 1234);
+        for (q = 0; q < GNP_BRANCHES; q++) {
+            for (r = 0; r < GNP_CONNECTIONS; r++) {
+                assert_int_equal(out.node[0].sub[ip].branch[q].q[r], -1234);
+            }
+        }
+    }
+    assert_memory_not_equal(&out.node[1], &g.node[1], sizeof g.node[1]); /* the rest did learn */
 }
 
 /* Programming errors are GNP_ASSERT failures in this build (gnp_assert.h):
@@ -455,6 +510,7 @@ int main(void)
         cmocka_unit_test(test_learning_off_freezes_q),
         cmocka_unit_test(test_init_rejects_bad_input),
         cmocka_unit_test(test_store_q_clamps_the_node_count),
+        cmocka_unit_test(test_store_q_leaves_the_start_node),
         cmocka_unit_test(test_programming_errors_assert),
         cmocka_unit_test(test_deterministic_and_seed_dependent),
         cmocka_unit_test(test_fixed_stages_for_ablations),
