@@ -92,6 +92,15 @@ static void test_scale_by_probability(void **state)
     /* Out-of-contract arguments are clamped, never overflow. */
     assert_int_equal(gnp_scale_p15(INT32_MAX, 40000), 65535);
     assert_int_equal(gnp_scale_p15(INT32_MIN, 32768), -65535);
+    /* ... from the first value past the bound: x = +-65536 is x = +-65535. */
+    {
+        static const int32_t past[] = {65536, 65537, 100000, -65536, -65537, -100000};
+        for (i = 0; i < sizeof past / sizeof past[0]; i++) {
+            for (j = 0; j < sizeof ps / sizeof ps[0]; j++) {
+                assert_int_equal(gnp_scale_p15(past[i], ps[j]), gnp_scale_p15(past[i] > 0 ? 65535 : -65535, ps[j]));
+            }
+        }
+    }
 }
 
 static void test_round_shift_is_symmetric(void **state)
