@@ -247,7 +247,7 @@ CATALOGUE = [
 
     # ---- the genome checks and checksum ----
     M("genome-min-nodes", GENOME, "g->n_nodes < 2u", "g->n_nodes < 1u", "a one-node genome accepted"),
-    M("genome-max-nodes", GENOME, "g->n_nodes > GNP_MAX_NODES)", "g->n_nodes >= GNP_MAX_NODES)",
+    M("genome-max-nodes", GENOME, "|| (g->n_nodes > GNP_MAX_NODES)", "|| (g->n_nodes >= GNP_MAX_NODES)",
       "a genome of GNP_MAX_NODES nodes rejected"),
     M("genome-sensor-range", GENOME, "s->function >= GNP_SENSORS", "s->function > GNP_SENSORS",
       "judgment of sensor 8 accepted"),
