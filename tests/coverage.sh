@@ -20,8 +20,11 @@ if ! tests/run.sh "$@" > "$OUT/tests.log" 2>&1; then
     exit 1
 fi
 echo "coverage: tests $(tail -n 1 "$OUT/tests.log")"
+# The data files are searched for in the build only: from the root, gcovr
+# would walk the whole tree (a check-fresh-machine chroot under build/
+# has a /proc).
 gcovr -r . --object-directory "$B" -f 'firmware/' -f 'host_sim/' -j 2 \
-    --json "$OUT/coverage.json" --html-details "$OUT/index.html" || exit 1
+    --json "$OUT/coverage.json" --html-details "$OUT/index.html" "$B" || exit 1
 "$PYTHON" tests/coverage_summary.py "$OUT/coverage.json" "$OUT"
 rc=$?
 echo "coverage: every line and branch, file by file: $OUT/index.html"

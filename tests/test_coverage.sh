@@ -22,5 +22,8 @@ bins=$("$MAKE" -s --no-print-directory B="$COV" COVERAGE=1 print-coverage-core-b
 find "$COV" -name '*.gcda' -exec rm -f {} + || exit 1
 B=$COV tests/run.sh $bins > "$OUT/tests.log" 2>&1 || {
     cat "$OUT/tests.log"; echo "test_coverage.sh: the instrumented tests failed" >&2; exit 1; }
-gcovr -r . --object-directory "$COV" -f 'firmware/src/' --json "$OUT/coverage.json" || exit 1
+# The data files are searched for in the build only: from the root, gcovr
+# would walk the whole tree (a check-fresh-machine chroot under build/
+# has a /proc).
+gcovr -r . --object-directory "$COV" -f 'firmware/src/' --json "$OUT/coverage.json" "$COV" || exit 1
 "$PYTHON" tests/coverage_summary.py "$OUT/coverage.json" "$OUT" firmware/src
