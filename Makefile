@@ -976,7 +976,9 @@ train: deps $(GNP)
 
 # ---- the gnp program (host_sim/cli) -----------------------------------------------------
 
-$(GNP): $(HOST_OBJS) $(B)/host/libgnp.a | $(MPI_FLAGS)
+# The rule is for the build's own gnp: GNP=/path/to/another/gnp (a binary
+# pinned for a long study) is used as it is, never rebuilt over.
+$(B)/gnp: $(HOST_OBJS) $(B)/host/libgnp.a | $(MPI_FLAGS)
 	$(call msg,LINK,$@)
 	$(Q)$(CXX) $^ $(HOST_LIBS) $$(sed -n 2p $(MPI_FLAGS)) -o $@
 
