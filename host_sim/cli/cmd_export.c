@@ -117,17 +117,13 @@ int cmd_export(int argc, char **argv)
     if (rc == 0) {
         rc = header_path(o.out_path, meta.name, default_path, sizeof default_path, &out_path);
     }
-    if (rc == 0) {
-        /* The default genomes/<name>.h: its directory is made if missing. */
-        const char *inputs[] = {in_path};
-        if (o.out_path != NULL ? cli_check_output("export", out_path, inputs, 1) != 0
-                               : io_file_same(out_path, in_path)) {
-            if (o.out_path == NULL) {
-                fprintf(stderr, "gnp export: --output %s is one of its inputs: refusing to overwrite it\n",
-                        out_path);
-            }
-            rc = CLI_BAD_INPUT;
-        }
+    /* An explicit -o is checked whole; the default genomes/<name>.h only
+     * against the input (its directory is made below if missing). */
+    if (rc == 0 && o.out_path != NULL && cli_check_output("export", out_path, &in_path, 1) != 0) {
+        rc = CLI_BAD_INPUT;
+    } else if (rc == 0 && o.out_path == NULL && io_file_same(out_path, in_path)) {
+        fprintf(stderr, "gnp export: --output %s is one of its inputs: refusing to overwrite it\n", out_path);
+        rc = CLI_BAD_INPUT;
     }
     if (rc == 0) {
         /* Header generation can still reject the metadata (a fitness too
