@@ -651,13 +651,18 @@ def comparison_text(h):
     return f"gain({h['high']}) - gain({h['low']}), gain = {h['cell']} - {h['baseline']}"
 
 
+def one_line(text):
+    """A study file's multi-line value as one table cell (a newline ends a row)."""
+    return " ".join(text.split())
+
+
 def md_hypotheses(res):
     lines = ["| id | family | claim | comparison | cell | arena | metric | direction | estimate [95 % CI] | "
              "g [95 % CI] | p (raw) | p (Holm) | verdict |", "|" + "---|" * 13]
     for h in res["hypotheses"]:
         r = h["result"]
         lines.append(
-            f"| {h['id']} | {h['family']} | {h['claim']} | {comparison_text(h)} | {h.get('cell', '-')} | "
+            f"| {h['id']} | {h['family']} | {one_line(h['claim'])} | {comparison_text(h)} | {h.get('cell', '-')} | "
             f"{h.get('arena') or '-'} | {h['metric']} | {h['direction']} | {fmt(r['diff'])} "
             f"[{fmt(r['ci_low'])}, {fmt(r['ci_high'])}] | {fmt(r['hedges_g'], 2)} [{fmt(r['g_low'], 2)}, "
             f"{fmt(r['g_high'], 2)}] | {fmt_p(r['p'])} | {fmt_p(r.get('p_holm'))} | {h['verdict']} |")

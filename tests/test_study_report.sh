@@ -21,6 +21,14 @@ fail() { echo "test_study_report: $*" >&2; exit 1; }
 mkdir -p "$dir"
 cp -r tests/data/study_small "$dir/r"
 r=$dir/r
+# A study file's claim may span lines (an INI continuation): the report
+# must keep each hypothesis on one table row (it broke the paper study's table).
+"$PYTHON" - "$r/plan.json" <<'EOF' || fail "cannot edit plan.json"
+import json, sys
+plan = json.load(open(sys.argv[1]))
+plan["hypotheses"][0]["claim"] = "B > A,\nsaid over two lines"
+json.dump(plan, open(sys.argv[1], "w"))
+EOF
 "$PYTHON" analysis/study_report.py "$r" >"$dir/out" 2>"$dir/err" || { cat "$dir/err"; fail "study_report.py failed"; }
 
 # ---- every output ----------------------------------------------------------
