@@ -149,6 +149,10 @@ static void test_bad_files_name_file_line_and_key(void **state)
         {"[learning]\nmethod = sarsa\n", {":2:", "method", "tsrl, rl, gnp"}},
         {"[ga]\npc = 0.1\npm = 0.01\npc = 0.2\n", {":4:", "[ga] pc", "set twice"}},
         {"[learning]\nsignal = loud\n", {":2:", "signal", "noisy, clean, median3"}},
+        {"[ga]\nvalidate = 20\nvalidate_trials = 0\n", {":3:", "validate_trials", "outside"}},
+        {"[ga]\nvalidate_contact = 1.5\n", {":2:", "validate_contact", "outside"}},
+        {"[ga]\nvalidate_contact = -0.01\n", {":2:", "validate_contact", "outside"}},
+        {"[ga]\nvalidate_steps = -3\n", {":2:", "validate_steps", "non-negative integer"}},
     };
     size_t k, e;
     char err[GA_ERR_LEN];

@@ -15,6 +15,7 @@
 #include "ga/ga_config.h"
 #include "ga/ga_eval.h"
 #include "ga/ga_population.h"
+#include "ga/ga_rand.h"
 #include "ga/ga_train.h"
 #include "io/io_file.h"
 #include "io/io_genome.h"
@@ -313,8 +314,8 @@ static void test_validation_picks_the_best_mean(void **state)
     ga_evaluator_t *e1, *e2;
     char err[GA_ERR_LEN];
     uint64_t trials, steps;
-    uint32_t order[4], chosen, chosen2, k;
-    double score, score2, score_all;
+    uint32_t order[4], k;
+    ga_validation_t v, v2, v_one, v_all;
     int among = 0;
     (void)state;
     tiny_config(&cfg);
@@ -328,22 +329,183 @@ static void test_validation_picks_the_best_mean(void **state)
     for (k = 1; k < 4; k++) {
         assert_true(pop.ind[order[k]].fitness <= pop.ind[order[k - 1]].fitness);
     }
-    assert_int_equal(ga_validate(e1, &pop, 4, &chosen, &score, err, sizeof err), 0);
-    assert_int_equal(ga_validate(e2, &pop, 4, &chosen2, &score2, err, sizeof err), 0);
-    assert_int_equal(chosen, chosen2);
-    assert_true(score == score2);
+    assert_int_equal(ga_validate(e1, &pop, 4, &v, err, sizeof err), 0);
+    assert_int_equal(ga_validate(e2, &pop, 4, &v2, err, sizeof err), 0);
+    assert_int_equal(v.chosen, v2.chosen);
+    assert_true(v.score == v2.score);
     for (k = 0; k < 4; k++) {
-        among |= order[k] == chosen;
+        among |= order[k] == v.chosen;
     }
     assert_true(among);
-    assert_true(score >= -1.0 && score <= 1.0);
-    assert_int_equal(ga_validate(e1, &pop, 1, &chosen2, &score2, err, sizeof err), 0);
-    assert_int_equal(chosen2, order[0]);
-    assert_true(score >= score2);
-    assert_int_equal(ga_validate(e1, &pop, 1000, &chosen2, &score_all, err, sizeof err), 0);
-    assert_true(score_all >= score);
+    assert_true(v.score >= -1.0 && v.score <= 1.0);
+    /* No contact limit by default: every candidate qualifies. */
+    assert_int_equal(v.candidates, 4);
+    assert_int_equal(v.qualifying, 4);
+    assert_true(v.qualified);
+    assert_int_equal(ga_validate(e1, &pop, 1, &v_one, err, sizeof err), 0);
+    assert_int_equal(v_one.chosen, order[0]);
+    assert_true(v.score >= v_one.score);
+    assert_int_equal(ga_validate(e1, &pop, 1000, &v_all, err, sizeof err), 0);
+    assert_int_equal(v_all.candidates, cfg.population);
+    assert_true(v_all.score >= v.score);
     ga_evaluator_free(e1);
     ga_evaluator_free(e2);
+    ga_population_free(&pop);
+}
+
+/* What ga_eval.h says one candidate's validation is, computed here from
+ * the episodes themselves: start s, trial t with the seed
+ * ga_seed_mix(seed, GA_VALIDATION_GEN, index, s + n_starts * t), for
+ * ga.validate_steps steps; the mean score, and the largest contact share
+ * of one start. */
+typedef struct {
+    uint32_t index;
+    double score, contact;
+} reference_t;
+
+static reference_t reference_candidate(const ga_config_t *cfg, const sim_arena_t *arena,
+                                       sim_pool_t *pool, const ga_population_t *pop, uint32_t index)
+{
+    reference_t r = {index, 0.0, 0.0};
+    uint32_t s, t;
+    for (s = 0; s < arena->n_starts; s++) {
+        uint64_t contact = 0, steps = 0;
+        for (t = 0; t < cfg->validate_trials; t++) {
+            sim_job_t job;
+            memset(&job, 0, sizeof job);
+            job.episode = sim_episode_default();
+            job.episode.genome = &pop->ind[index].learned;
+            job.episode.learn = ga_config_learning(cfg);
+            job.episode.steps = cfg->validate_steps;
+            job.episode.noise_sigma = cfg->sensor_noise;
+            job.episode.signal = cfg->signal;
+            job.episode.score = cfg->score;
+            job.episode.seed = ga_seed_mix(cfg->seed, GA_VALIDATION_GEN, index, s + arena->n_starts * t);
+            job.episode.start = arena->start[s].pose;
+            sim_pool_run(pool, &job, 1);
+            assert_int_equal(job.status, SIM_EPISODE_OK);
+            assert_int_equal(job.result.steps, cfg->validate_steps);
+            r.score += job.result.fitness;
+            contact += job.result.contact_steps;
+            steps += job.result.steps;
+        }
+        if ((double)contact / (double)steps > r.contact) {
+            r.contact = (double)contact / (double)steps;
+        }
+    }
+    r.score /= (double)arena->n_starts * cfg->validate_trials;
+    return r;
+}
+
+/* The rule of ga_eval.h over the references (in fitness order). */
+static uint32_t reference_choice(const reference_t *ref, uint32_t n, double limit, uint32_t *qualifying)
+{
+    uint32_t k, best = 0;
+    *qualifying = 0;
+    for (k = 0; k < n; k++) {
+        bool q = ref[k].contact <= limit, bq = ref[best].contact <= limit;
+        *qualifying += q ? 1u : 0u;
+        if (k == 0) {
+            continue;
+        }
+        if (q != bq ? q : (!q && ref[k].contact != ref[best].contact ? ref[k].contact < ref[best].contact
+                                                                      : ref[k].score > ref[best].score)) {
+            best = k;
+        }
+    }
+    return best;
+}
+
+/* Validate the N fittest of pop with limit on 1 and 2 threads: both give
+ * the documented rule's choice over ref (the same N in fitness order), its
+ * score and contact, and how many qualified (returned). */
+static uint32_t check_validation(ga_config_t *cfg, const ga_population_t *pop, const reference_t *ref,
+                                 uint32_t n, double limit)
+{
+    ga_evaluator_t *e[2];
+    ga_validation_t v[2];
+    char err[GA_ERR_LEN];
+    uint32_t qualifying, want, k;
+    cfg->validate_contact = limit;
+    want = reference_choice(ref, n, limit, &qualifying);
+    for (k = 0; k < 2; k++) {
+        e[k] = ga_evaluator_new(cfg, k + 1, NULL, err, sizeof err);
+        assert_non_null(e[k]);
+        assert_int_equal(ga_validate(e[k], pop, n, &v[k], err, sizeof err), 0);
+        ga_evaluator_free(e[k]);
+        assert_int_equal(v[k].chosen, ref[want].index);
+        assert_true(v[k].score == ref[want].score);
+        assert_true(v[k].contact == ref[want].contact);
+        assert_int_equal(v[k].candidates, n);
+        assert_int_equal(v[k].qualifying, qualifying);
+        assert_int_equal(v[k].qualified, ref[want].contact <= limit);
+    }
+    return qualifying;
+}
+
+/* ga.validate_steps, _trials and _contact: the choice, score and contact
+ * are those of the documented rule on the candidates' own episodes, with
+ * a limit that every candidate meets, one that some meet (and that
+ * changes the choice), and one that none meets (the least contact wins);
+ * 1 and 2 threads agree. */
+static void test_validation_contact_limit_follows_its_rule(void **state)
+{
+    enum { N = 6 };
+    ga_config_t cfg;
+    ga_population_t pop;
+    ga_evaluator_t *e;
+    sim_arena_t *arena = malloc(sizeof *arena);
+    sim_pool_t *pool;
+    char err[GA_ERR_LEN];
+    uint64_t trials, steps;
+    uint32_t order[N], k, n = 0, any, free_choice;
+    reference_t ref[N], bumping[N];
+    double lo = 2.0, hi = -1.0, saved[N];
+    (void)state;
+    tiny_config(&cfg);
+    cfg.population = 12;
+    cfg.validate_steps = 120; /* not episode.steps (100) */
+    cfg.validate_trials = 2;
+    random_population(&pop, &cfg);
+    e = ga_evaluator_new(&cfg, 1, NULL, err, sizeof err);
+    assert_non_null(e);
+    assert_int_equal(ga_evaluate_population(e, &pop, 0, &trials, &steps, err, sizeof err), 0);
+    ga_evaluator_free(e);
+    assert_non_null(arena);
+    assert_int_equal(sim_arena_load(arena, cfg.arena, err, sizeof err), 0);
+    pool = sim_pool_create(arena, cfg.ir_model, 1);
+    assert_non_null(pool);
+    ga_population_best(&pop, order, N);
+    for (k = 0; k < N; k++) {
+        ref[k] = reference_candidate(&cfg, arena, pool, &pop, order[k]);
+        if (ref[k].contact > 0.0) {
+            bumping[n++] = ref[k];
+            lo = ref[k].contact < lo ? ref[k].contact : lo;
+        }
+        hi = ref[k].contact > hi ? ref[k].contact : hi;
+    }
+    /* Random genomes bump into walls, some more than others. */
+    assert_true(n >= 2 && lo < hi);
+    assert_int_equal(check_validation(&cfg, &pop, ref, N, 1.0), N);
+    free_choice = reference_choice(ref, N, 1.0, &any);
+    any = check_validation(&cfg, &pop, ref, N, (lo + hi) / 2.0);
+    assert_true(any > 0 && any < N);
+    assert_true(reference_choice(ref, N, (lo + hi) / 2.0, &any) != free_choice);
+    /* None qualifies: the candidates that never touch a wall are taken
+     * out of the field (their seeds depend on their index, not on who
+     * else runs), and the least contact of the others wins. */
+    for (k = 0; k < N; k++) {
+        saved[k] = pop.ind[order[k]].fitness;
+        if (ref[k].contact == 0.0) {
+            pop.ind[order[k]].fitness = -2.0;
+        }
+    }
+    assert_int_equal(check_validation(&cfg, &pop, bumping, n, lo / 2.0), 0);
+    for (k = 0; k < N; k++) {
+        pop.ind[order[k]].fitness = saved[k];
+    }
+    sim_pool_destroy(pool);
+    free(arena);
     ga_population_free(&pop);
 }
 
@@ -463,6 +625,7 @@ int main(void)
         cmocka_unit_test(test_elite_reeval_averages_its_trials),
         cmocka_unit_test(test_elite_reeval_run_resumes),
         cmocka_unit_test(test_validation_picks_the_best_mean),
+        cmocka_unit_test(test_validation_contact_limit_follows_its_rule),
         cmocka_unit_test(test_threads_and_extension_give_the_same_run),
         cmocka_unit_test(test_bad_input_writes_nothing),
     };

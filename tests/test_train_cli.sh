@@ -148,4 +148,14 @@ fit=$(echo "$line" | sed -n 's/.*training fitness \([-0-9.]*\),.*/\1/p')
 saved=$(sed -n 's/^  "fitness": \([-0-9.e]*\),$/\1/p' "$dir/val/best.json")
 awk "BEGIN { d = $fit - $saved; exit !(d < 5e-7 && d > -5e-7) }" ||
     fail "best.json's fitness $saved is not the validated individual's $fit"
+echo "$out" | grep -q 'ga.validate_contact' && fail "a contact line without a contact limit: $out"
+# With a contact limit of 0 the line says how many of the 5 qualified and
+# the saved one's contact; best.json records the settings.
+out=$("$gnp" train --preset tiny --quiet --generations 2 --set ga.validate=5 --set ga.validate_trials=2 \
+    --set ga.validate_steps=200 --set ga.validate_contact=0 --run "$dir/valc") ||
+    fail "a run with ga.validate_contact failed"
+echo "$out" | grep -Eq '^validation \(ga.validate_contact = 0\): [0-5] of 5 candidates qualified; the saved one.s wall contact is [0-9.]+ % of steps at most from one start' ||
+    fail "no contact line: $out"
+grep -Eq '"validate_contact": 0,?$' "$dir/valc/best.json" && grep -Eq '"validate_trials": 2,?$' "$dir/valc/best.json" &&
+    grep -Eq '"validate_steps": 200,?$' "$dir/valc/best.json" || fail "best.json lacks the validation settings"
 echo "test_train_cli: ok"

@@ -333,9 +333,16 @@ static void report(const char *run, const ga_config_t *cfg, const ga_train_resul
     printf("gnp train: %s: generations %u..%u, best fitness %.6f (generation %u)\n", run,
            res->last_gen + 1 - res->generations, res->last_gen, res->best, res->last_gen);
     if (res->validated) {
+        const ga_validation_t *v = &res->validation;
         printf("validation (ga.validate): saved individual %u, training fitness %.6f, mean %.6f from every "
                "start of the training arena\n",
-               res->validated_index, res->validated_fitness, res->validation_score);
+               v->chosen, res->validated_fitness, v->score);
+        if (cfg->validate_contact < 1.0) {
+            printf("validation (ga.validate_contact = %g): %u of %u candidates qualified; the saved one's "
+                   "wall contact is %.2f %% of steps at most from one start%s\n",
+                   cfg->validate_contact, v->qualifying, v->candidates, 100.0 * v->contact,
+                   v->qualified ? "" : " (none qualified: the least contact)");
+        }
     }
     printf("throughput: %" PRIu64 " evaluations, %" PRIu64 " robot steps in %.2f s of evaluation on %u threads: "
            "%.1f evaluations/s, %.0f robot-steps/s\n",

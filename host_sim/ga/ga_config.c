@@ -82,8 +82,17 @@ static const setting_t settings[] = {
      "re-evaluate the elite every generation with a fresh seed, its fitness the mean of its "
      "trials so far (paper: no, the elite keeps its first fitness)"},
     {"ga", "validate", T_U32, OFF(validate), 0, 100000, NULL,
-     "at the end, save as the run's best the one of this many fittest of the last generation "
-     "with the best mean from every start of the arena (0: off, as the paper)"},
+     "at the end, save as the run's best one of this many fittest of the last generation, "
+     "judged from every start of the arena by ga.validate_* (0: off, as the paper)"},
+    {"ga", "validate_steps", T_U32, OFF(validate_steps), 0, 10000000, NULL,
+     "robot steps of each validation episode (0: episode.steps; the implementation phase "
+     "runs 3000)"},
+    {"ga", "validate_trials", T_U32, OFF(validate_trials), 1, 1000, NULL,
+     "validation episodes per start, each with its own seed; a candidate's score is the mean "
+     "of all"},
+    {"ga", "validate_contact", T_REAL, OFF(validate_contact), 0, 1, NULL,
+     "a candidate qualifies when its share of steps in wall contact is at most this from every "
+     "start: the best mean among those qualifying, else the least contact (1: no limit)"},
     {"learning", "method", T_ENUM, OFF(method), 0, 0, sim_method_names,
      "tsrl: two-stage Sarsa; rl: sub nodes only (GNP-RL); gnp: no learning"},
     {"learning", "epsilon", T_REAL, OFF(epsilon), 0, 1, NULL,
@@ -173,6 +182,9 @@ void ga_config_default(ga_config_t *cfg)
     cfg->mutate_function = true;
     cfg->elite_reeval = false;
     cfg->validate = 0;
+    cfg->validate_steps = 0;
+    cfg->validate_trials = 1;
+    cfg->validate_contact = 1.0;
     cfg->method = SIM_METHOD_TSRL;
     cfg->epsilon = 0.01;
     cfg->alpha = 0.10;

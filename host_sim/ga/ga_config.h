@@ -81,6 +81,10 @@ typedef struct {
     bool elite_reeval;    /* the elite runs one more trial every generation */
     uint32_t validate;    /* at the end, the saved best is the best of this many
                              fittest on every start of the arena (0: off) */
+    uint32_t validate_steps;  /* robot steps of each validation episode (0: episode.steps) */
+    uint32_t validate_trials; /* validation episodes per start, each its own seed */
+    double validate_contact;  /* the largest share of steps in wall contact, from any
+                                 start, that a candidate may have (1: no limit) */
     /* [learning] (training phase) */
     sim_method_t method;      /* which learning the agents do (sim_episode.h) */
     double epsilon;

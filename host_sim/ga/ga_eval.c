@@ -267,55 +267,105 @@ int ga_remeasure(ga_evaluator_t *ev, const ga_individual_t *ind, double *fitness
     return 0;
 }
 
-int ga_validate(ga_evaluator_t *ev, const ga_population_t *pop, uint32_t count, uint32_t *chosen,
-                double *score, char *err, size_t err_len)
+/* One validation candidate's record (ga_validate). */
+typedef struct {
+    double score;   /* mean over its episodes */
+    double contact; /* largest contact share from one start */
+    bool qualified;
+} candidate_t;
+
+/* Is a a better choice than b (ga_eval.h: qualifying first, then the score
+ * among the qualifying, the contact among the others)?  Strict: among
+ * equals the one already chosen stays. */
+static bool better_candidate(const candidate_t *a, const candidate_t *b)
+{
+    if (a->qualified != b->qualified) {
+        return a->qualified;
+    }
+    if (!a->qualified && a->contact != b->contact) {
+        return a->contact < b->contact;
+    }
+    return a->score > b->score;
+}
+
+/* A candidate's record from its n_starts * trials jobs (episode
+ * s + n_starts * t: start s, trial t), or -1 with err for a failed one. */
+static int score_candidate(const ga_evaluator_t *ev, const sim_job_t *jobs, uint32_t trials,
+                           uint32_t individual, candidate_t *c, char *err, size_t err_len)
 {
     const uint32_t n_starts = ev->arena->n_starts;
-    uint32_t *order, k, s;
+    double sum = 0.0;
+    uint32_t s, t;
+    c->contact = 0.0;
+    for (s = 0; s < n_starts; s++) {
+        uint64_t contact = 0, steps = 0;
+        for (t = 0; t < trials; t++) {
+            const sim_job_t *job = &jobs[s + (size_t)n_starts * t];
+            if (job_error(job, individual, err, err_len) != 0) {
+                return -1;
+            }
+            sum += job->result.fitness;
+            contact += job->result.contact_steps;
+            steps += job->result.steps;
+        }
+        if (steps > 0 && (double)contact / (double)steps > c->contact) {
+            c->contact = (double)contact / (double)steps;
+        }
+    }
+    c->score = sum / ((double)n_starts * trials);
+    c->qualified = c->contact <= ev->cfg.validate_contact;
+    return 0;
+}
+
+int ga_validate(ga_evaluator_t *ev, const ga_population_t *pop, uint32_t count,
+                ga_validation_t *out, char *err, size_t err_len)
+{
+    const uint32_t n_starts = ev->arena->n_starts;
+    const uint32_t trials = ev->cfg.validate_trials < 1 ? 1 : ev->cfg.validate_trials;
+    const uint32_t per = n_starts * trials; /* jobs per candidate (<= 32 x 1000) */
+    uint32_t *order, k, e;
     sim_job_t *jobs;
-    double best = -INFINITY;
+    candidate_t best = {0.0, 0.0, false};
+    int rc;
     count = count < 1 ? 1 : (count > pop->size ? pop->size : count);
     order = malloc(count * sizeof *order);
-    jobs = calloc((size_t)count * n_starts, sizeof *jobs);
+    jobs = calloc((size_t)count * per, sizeof *jobs);
     if (order == NULL || jobs == NULL) {
         free(order);
         free(jobs);
-        snprintf(err, err_len, "out of memory");
+        snprintf(err, err_len, "out of memory for %u validation candidates", count);
         return -1;
     }
     ga_population_best(pop, order, count);
     for (k = 0; k < count; k++) {
-        for (s = 0; s < n_starts; s++) {
-            sim_episode_t *ep = &jobs[(size_t)k * n_starts + s].episode;
-            make_episode(ev, &pop->ind[order[k]].learned, GA_VALIDATION_GEN, order[k], s, ep);
-            ep->start = ev->arena->start[s].pose;
-        }
-    }
-    if (run_jobs(ev, jobs, NULL, (size_t)count * n_starts, err, err_len) != 0) {
-        free(order);
-        free(jobs);
-        return -1;
-    }
-    *chosen = order[0];
-    for (k = 0; k < count; k++) {
-        double sum = 0.0;
-        for (s = 0; s < n_starts; s++) {
-            const sim_job_t *job = &jobs[(size_t)k * n_starts + s];
-            if (job_error(job, order[k], err, err_len) != 0) {
-                free(order);
-                free(jobs);
-                return -1;
+        for (e = 0; e < per; e++) {
+            /* Episode e = s + n_starts * t: start s, trial t. */
+            sim_episode_t *ep = &jobs[(size_t)k * per + e].episode;
+            make_episode(ev, &pop->ind[order[k]].learned, GA_VALIDATION_GEN, order[k], e, ep);
+            ep->start = ev->arena->start[e % n_starts].pose;
+            if (ev->cfg.validate_steps > 0) {
+                ep->steps = ev->cfg.validate_steps;
             }
-            sum += job->result.fitness;
-        }
-        /* Strictly better only: among equals the fitter (earlier) one stays. */
-        if (sum / n_starts > best) {
-            best = sum / n_starts;
-            *chosen = order[k];
         }
     }
-    *score = best;
+    memset(out, 0, sizeof *out);
+    out->candidates = count;
+    rc = run_jobs(ev, jobs, NULL, (size_t)count * per, err, err_len);
+    for (k = 0; rc == 0 && k < count; k++) {
+        candidate_t c;
+        rc = score_candidate(ev, &jobs[(size_t)k * per], trials, order[k], &c, err, err_len);
+        if (rc == 0) {
+            out->qualifying += c.qualified ? 1u : 0u;
+            if (k == 0 || better_candidate(&c, &best)) {
+                best = c;
+                out->chosen = order[k];
+                out->score = c.score;
+                out->contact = c.contact;
+                out->qualified = c.qualified;
+            }
+        }
+    }
     free(order);
     free(jobs);
-    return 0;
+    return rc;
 }

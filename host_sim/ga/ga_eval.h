@@ -21,6 +21,7 @@
 #ifndef GA_EVAL_H
 #define GA_EVAL_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -80,14 +81,34 @@ int ga_remeasure(ga_evaluator_t *ev, const ga_individual_t *ind, double *fitness
 
 /*
  * The validation of ga.validate: the learned genomes of the count fittest
- * individuals of the evaluated pop each run one trial from every start of
- * the arena (start s with the seed ga_seed_mix(run seed, GA_VALIDATION_GEN,
- * index, s)); *chosen is the index with the best mean (the fitter one, then
- * the lower index, among equals) and *score that mean.  count is clamped to
- * 1 .. pop->size.  Returns 0 or -1 with err.
+ * individuals of the evaluated pop each run ga.validate_trials episodes of
+ * ga.validate_steps steps (0: episode.steps) from every start of the arena
+ * (start s, trial t: the seed ga_seed_mix(run seed, GA_VALIDATION_GEN,
+ * index, s + n_starts * t)).  A candidate's score is its mean over all of
+ * them; its contact is its largest share of steps in wall contact from any
+ * one start (over that start's trials).  It qualifies when its contact is
+ * at most ga.validate_contact.  The choice:
+ *
+ *   some qualify   the best score among them
+ *   none does      the least contact (then the best score)
+ *
+ * and among equals the fitter one (the earlier in fitness order).  With the
+ * defaults (1 trial, episode.steps, no contact limit) this is the best
+ * mean score.  count is clamped to 1 .. pop->size.  Returns 0 or -1 with
+ * err.
  */
 #define GA_VALIDATION_GEN 0xffffffffu
-int ga_validate(ga_evaluator_t *ev, const ga_population_t *pop, uint32_t count, uint32_t *chosen,
-                double *score, char *err, size_t err_len);
+
+typedef struct {
+    uint32_t chosen;     /* index in pop */
+    double score;        /* its mean score over every validation episode */
+    double contact;      /* its largest contact share from one start */
+    bool qualified;      /* contact <= ga.validate_contact */
+    uint32_t candidates; /* how many ran (count, clamped) */
+    uint32_t qualifying; /* how many of them qualified */
+} ga_validation_t;
+
+int ga_validate(ga_evaluator_t *ev, const ga_population_t *pop, uint32_t count,
+                ga_validation_t *out, char *err, size_t err_len);
 
 #endif /* GA_EVAL_H */

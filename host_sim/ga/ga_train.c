@@ -410,13 +410,11 @@ static int loop(run_t *run, ga_train_result_t *res, char *err, size_t err_len)
              * (ga.validate), so that a lucky trial from one start is not
              * what the run hands on. */
             if (cfg->validate > 0 && gen + 1 == cfg->generations) {
-                double score;
-                if (ga_validate(run->ev, &run->cur, cfg->validate, &best, &score, err, err_len) != 0) {
+                if (ga_validate(run->ev, &run->cur, cfg->validate, &res->validation, err, err_len) != 0) {
                     return GA_TRAIN_FAILED;
                 }
+                best = res->validation.chosen;
                 res->validated = true;
-                res->validated_index = best;
-                res->validation_score = score;
                 res->validated_fitness = run->cur.ind[best].fitness;
             }
             if (save_best(run->paths[P_BEST_JSON], run->paths[P_BEST_H], cfg, gen, &run->cur.ind[best], err,

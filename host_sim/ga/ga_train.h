@@ -67,9 +67,8 @@ typedef struct {
     uint32_t threads;
     /* ga.validate: set when this invocation chose the run's best by it */
     bool validated;
-    uint32_t validated_index;  /* in the last generation */
-    double validated_fitness;  /* its training fitness */
-    double validation_score;   /* its mean over every start of the arena */
+    ga_validation_t validation; /* the choice (index in the last generation), ga_eval.h */
+    double validated_fitness;   /* its training fitness */
     uint32_t stopped_at;       /* GA_TRAIN_INTERRUPTED: the generation a resume starts with */
 } ga_train_result_t;
 
