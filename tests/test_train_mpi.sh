@@ -84,21 +84,25 @@ find_rank() {
     echo "$found"
 }
 
-# A worker dies: kill -9 rank 1 once a checkpoint exists.
-long="--preset tiny --quiet --threads 1 --generations 60 --set episode.steps=1000 --set run.checkpoint_every=3"
+# A worker dies: kill -9 rank 1 once a checkpoint exists.  The runs are
+# long enough (gens generations, a few seconds) that a rank found after
+# generation 8 is still alive when it is signalled, also on a loaded
+# machine (with 60 they sometimes ended first: "kill: No such process").
+gens=300
+long="--preset tiny --quiet --threads 1 --generations $gens --set episode.steps=1000 --set run.checkpoint_every=3"
 # shellcheck disable=SC2086
 $gnp train $long --run "$dir/whole" >/dev/null || fail "the long single-process run failed"
 # shellcheck disable=SC2086
 mpi 3 $long --run "$dir/killed" >/dev/null 2>"$dir/killed.err" &
 launcher=$!
 victim=$(find_rank killed 1) || exit 1
-kill -9 "$victim"
+kill -9 "$victim" || fail "rank 1 ($victim) ended before it could be killed"
 wait $launcher
 rc=$?
 [ $rc -ne 0 ] || fail "the run went on after rank 1 was killed"
 grep -q "rank 1" "$dir/killed.err" || { cat "$dir/killed.err" >&2; fail "the failure does not name rank 1"; }
 rows=$(($(wc -l <"$dir/killed/log.csv") - 1))
-[ "$rows" -lt 60 ] || fail "the killed run has all its rows"
+[ "$rows" -lt "$gens" ] || fail "the killed run has all its rows"
 cut -d, -f1-5 "$dir/killed/log.csv" >"$dir/k.csv"
 cut -d, -f1-5 "$dir/whole/log.csv" | head -n "$((rows + 1))" >"$dir/w.csv"
 cmp -s "$dir/k.csv" "$dir/w.csv" || fail "the killed run's log is not a prefix of the right run's"
@@ -117,7 +121,7 @@ cmp -s "$dir/whole/best.json" "$dir/killed/best.json" || fail "resumed after the
 GNP_MPI_TIMEOUT=2 mpi 3 $long --run "$dir/hung" >/dev/null 2>"$dir/hung.err" &
 launcher=$!
 victim=$(find_rank hung 1) || exit 1
-kill -STOP "$victim"
+kill -STOP "$victim" || fail "rank 1 ($victim) ended before it could be stopped"
 wait $launcher
 rc=$?
 kill -9 "$victim" 2>/dev/null
@@ -137,7 +141,7 @@ cut -d, -f1-5 "$dir/whole/log.csv" >"$dir/w.csv"
 mpi 3 $long --run "$dir/stopped" >/dev/null 2>"$dir/stopped.err" &
 launcher=$!
 rank0=$(find_rank stopped 0) || exit 1
-kill -TERM "$rank0"
+kill -TERM "$rank0" || fail "rank 0 ($rank0) ended before it could be signalled"
 wait $launcher
 rc=$?
 [ $rc -eq 130 ] && grep -q "interrupted before generation .*checkpoint written" "$dir/stopped.err" ||
