@@ -66,7 +66,7 @@ static void test_header_contents(void **state)
              (unsigned long)gnp_genome_checksum(&g));
     assert_has(h, line);
     assert_has(h, "extern const gnp_genome_t gnp_exported_genome;\n");
-    assert_has(h, "const gnp_genome_t gnp_exported_genome = {\n");
+    assert_has(h, "const gnp_genome_t gnp_exported_genome GNP_ROM = {\n");
     /* Node 3 sub 1 of good_small.json, as data. */
     assert_has(h, "{.function = 0, .param = {300, 700}, .q = 0, .branch = "
                   "{{.target = {1, 2}, .q = {1024, 0}}, {.target = {4, 3}, .q = {0, -1}}}}");

@@ -133,7 +133,7 @@ void gnp_port_init(void)
             stop((uint32_t)GNP_REPLAY_ERR_TRACE, "robot: trace length is not its header's step count\n");
         }
     }
-    if (h.genome_checksum != gnp_exported_genome.checksum) {
+    if (h.genome_checksum != gnp_rom_u32(&gnp_exported_genome.checksum)) {
         stop((uint32_t)GNP_REPLAY_ERR_GENOME_ID, "robot: the trace is for another genome than the image's\n");
     }
     if (!same_learning(&h.learn, &robot)) {

@@ -23,6 +23,8 @@ gnp_status_t gnp_agent_init(gnp_agent_t *agent, const gnp_genome_t *genome,
                             const gnp_learning_t *learn, uint32_t seed, gnp_fault_t *fault)
 {
     gnp_status_t st;
+    gnp_node_t copy; /* a node read from program memory (gnp_rom.h) */
+    unsigned n_nodes;
     unsigned i;
     unsigned ip;
     unsigned q;
@@ -48,10 +50,12 @@ gnp_status_t gnp_agent_init(gnp_agent_t *agent, const gnp_genome_t *genome,
     agent->genome = genome;
     agent->learn = *learn;
     gnp_rng_seed(&agent->rng, seed);
+    n_nodes = gnp_rom_u16(&genome->n_nodes);
     for (i = 0; i < GNP_MAX_NODES; i++) {
+        const gnp_node_t *node = gnp_genome_node(genome, i, &copy);
         for (ip = 0; ip < GNP_SUBNODES; ip++) {
-            const gnp_subnode_t *s = &genome->node[i].sub[ip];
-            bool used = i < genome->n_nodes;
+            const gnp_subnode_t *s = &node->sub[ip];
+            bool used = i < n_nodes;
             agent->q_sub[i][ip] = (gnp_q12_t)(used ? s->q : 0);
             for (q = 0; q < GNP_BRANCHES; q++) {
                 for (r = 0; r < GNP_CONNECTIONS; r++) {
@@ -136,7 +140,8 @@ gnp_wheels_t gnp_agent_step(gnp_agent_t *agent, const uint16_t sensors[GNP_SENSO
 
     while (units < GNP_STEP_TIME_UNITS) {
         uint8_t i = agent->current;
-        const gnp_node_t *node = &g->node[i];
+        gnp_node_t copy; /* node i read from program memory (gnp_rom.h) */
+        const gnp_node_t *node = gnp_genome_node(g, i, &copy);
         gnp_pending_t next;
 
         nodes++;

@@ -62,7 +62,8 @@ static bool branch_is_zero(const gnp_branch_t *b)
 
 static gnp_status_t check_start_node(const gnp_genome_t *g, gnp_fault_t *fault)
 {
-    const gnp_node_t *start = &g->node[0];
+    gnp_node_t copy; /* a node read from program memory (gnp_rom.h) */
+    const gnp_node_t *start = gnp_genome_node(g, 0, &copy);
     unsigned ip;
     unsigned q;
     unsigned r;
@@ -72,7 +73,7 @@ static gnp_status_t check_start_node(const gnp_genome_t *g, gnp_fault_t *fault)
     if (start->sub[0].branch[0].target[0] == 0u) {
         return fail(fault, GNP_ERR_CONNECTION_START, 0, 0, 0, 0);
     }
-    if (start->sub[0].branch[0].target[0] >= g->n_nodes) {
+    if (start->sub[0].branch[0].target[0] >= gnp_rom_u16(&g->n_nodes)) {
         return fail(fault, GNP_ERR_CONNECTION_RANGE, 0, 0, 0, 0);
     }
     /* Everything but that one connection must be zero. */
@@ -96,7 +97,8 @@ static gnp_status_t check_start_node(const gnp_genome_t *g, gnp_fault_t *fault)
 static gnp_status_t check_subnode(const gnp_genome_t *g, unsigned i, unsigned ip,
                                   gnp_fault_t *fault)
 {
-    const gnp_node_t *node = &g->node[i];
+    gnp_node_t copy; /* a node read from program memory (gnp_rom.h) */
+    const gnp_node_t *node = gnp_genome_node(g, i, &copy);
     const gnp_subnode_t *s = &node->sub[ip];
     unsigned branches = gnp_node_branches((gnp_node_kind_t)node->kind);
     unsigned q;
@@ -138,7 +140,7 @@ static gnp_status_t check_subnode(const gnp_genome_t *g, unsigned i, unsigned ip
             if (t == 0u) {
                 return fail(fault, GNP_ERR_CONNECTION_START, i, ip, q, r);
             }
-            if (t >= g->n_nodes) {
+            if (t >= gnp_rom_u16(&g->n_nodes)) {
                 return fail(fault, GNP_ERR_CONNECTION_RANGE, i, ip, q, r);
             }
         }
@@ -148,6 +150,7 @@ static gnp_status_t check_subnode(const gnp_genome_t *g, unsigned i, unsigned ip
 
 gnp_status_t gnp_genome_validate(const gnp_genome_t *g, gnp_fault_t *fault)
 {
+    gnp_node_t copy; /* a node read from program memory (gnp_rom.h) */
     unsigned i;
     unsigned ip;
     gnp_status_t st;
@@ -155,21 +158,21 @@ gnp_status_t gnp_genome_validate(const gnp_genome_t *g, gnp_fault_t *fault)
     if (g == NULL) {
         return fail(fault, GNP_ERR_NULL, 0, 0, 0, 0);
     }
-    if (g->format_version != GNP_GENOME_FORMAT_VERSION) {
+    if (gnp_rom_u16(&g->format_version) != GNP_GENOME_FORMAT_VERSION) {
         return fail(fault, GNP_ERR_FORMAT_VERSION, 0, 0, 0, 0);
     }
-    if ((g->n_subnodes != GNP_SUBNODES) || (g->n_connections != GNP_CONNECTIONS)) {
+    if ((gnp_rom_u8(&g->n_subnodes) != GNP_SUBNODES) || (gnp_rom_u8(&g->n_connections) != GNP_CONNECTIONS)) {
         return fail(fault, GNP_ERR_SHAPE, 0, 0, 0, 0);
     }
-    if ((g->n_nodes < 2u) || (g->n_nodes > GNP_MAX_NODES)) {
+    if ((gnp_rom_u16(&g->n_nodes) < 2u) || (gnp_rom_u16(&g->n_nodes) > GNP_MAX_NODES)) {
         return fail(fault, GNP_ERR_NODE_COUNT, 0, 0, 0, 0);
     }
     st = check_start_node(g, fault);
     if (st != GNP_OK) {
         return st;
     }
-    for (i = 1; i < g->n_nodes; i++) {
-        uint8_t kind = g->node[i].kind;
+    for (i = 1; i < gnp_rom_u16(&g->n_nodes); i++) {
+        uint8_t kind = gnp_genome_node(g, i, &copy)->kind;
         if ((kind != (uint8_t)GNP_NODE_JUDGMENT) && (kind != (uint8_t)GNP_NODE_PROCESSING)) {
             return fail(fault, GNP_ERR_NODE_KIND, i, 0, 0, 0);
         }
@@ -215,19 +218,21 @@ static uint32_t crc_u16(uint32_t crc, uint16_t v)
 
 uint32_t gnp_genome_checksum(const gnp_genome_t *g)
 {
+    gnp_node_t copy; /* a node read from program memory (gnp_rom.h) */
     uint32_t crc = 0xFFFFFFFFu;
-    unsigned n = (g->n_nodes > GNP_MAX_NODES) ? GNP_MAX_NODES : g->n_nodes;
+    uint16_t n_nodes = gnp_rom_u16(&g->n_nodes);
+    unsigned n = (n_nodes > GNP_MAX_NODES) ? GNP_MAX_NODES : n_nodes;
     unsigned i;
     unsigned ip;
     unsigned q;
     unsigned r;
 
-    crc = crc_u16(crc, g->format_version);
-    crc = crc_byte(crc, g->n_subnodes);
-    crc = crc_byte(crc, g->n_connections);
-    crc = crc_u16(crc, g->n_nodes);
+    crc = crc_u16(crc, gnp_rom_u16(&g->format_version));
+    crc = crc_byte(crc, gnp_rom_u8(&g->n_subnodes));
+    crc = crc_byte(crc, gnp_rom_u8(&g->n_connections));
+    crc = crc_u16(crc, n_nodes);
     for (i = 0; i < n; i++) {
-        const gnp_node_t *node = &g->node[i];
+        const gnp_node_t *node = gnp_genome_node(g, i, &copy);
         crc = crc_byte(crc, node->kind);
         for (ip = 0; ip < GNP_SUBNODES; ip++) {
             const gnp_subnode_t *s = &node->sub[ip];
@@ -252,7 +257,7 @@ gnp_status_t gnp_genome_verify(const gnp_genome_t *g, gnp_fault_t *fault)
     if (st != GNP_OK) {
         return st;
     }
-    if (gnp_genome_checksum(g) != g->checksum) {
+    if (gnp_genome_checksum(g) != gnp_rom_u32(&g->checksum)) {
         return fail(fault, GNP_ERR_CHECKSUM, 0, 0, 0, 0);
     }
     return GNP_OK;

@@ -79,11 +79,11 @@ gnp_replay_status_t gnp_replay_run(const gnp_genome_t *genome, const gnp_replay_
     /* The robot's boot check comes first: a corrupted genome is reported as
      * such whatever trace is offered. */
     running = gnp_control_boot(ctl, genome, &h.learn, h.seed) == GNP_OK;
-    if (running && (genome->checksum != h.genome_checksum)) {
+    if (running && (gnp_rom_u32(&genome->checksum) != h.genome_checksum)) {
         return GNP_REPLAY_ERR_GENOME_ID;
     }
     gnp_result_encode_header(buf, ctl->status, h.genome_checksum, h.n_steps,
-                             running ? genome->n_nodes : 0u);
+                             running ? gnp_rom_u16(&genome->n_nodes) : 0u);
     if (io->write(io->ctx, buf, GNP_RESULT_HEADER_BYTES) != 0) {
         return GNP_REPLAY_ERR_IO;
     }
@@ -101,8 +101,8 @@ gnp_replay_status_t gnp_replay_run(const gnp_genome_t *genome, const gnp_replay_
     if (!running) {
         return GNP_REPLAY_GENOME_REJECTED;
     }
-    for (k = 0; k < genome->n_nodes; k++) {
-        gnp_result_encode_node(buf, &ctl->agent, k);
+    for (k = 0; k < gnp_rom_u16(&genome->n_nodes); k++) {
+        gnp_result_encode_node(buf, &ctl->agent, (unsigned)k);
         if (io->write(io->ctx, buf, GNP_RESULT_NODE_BYTES) != 0) {
             return GNP_REPLAY_ERR_IO;
         }

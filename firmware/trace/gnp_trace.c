@@ -39,7 +39,9 @@ void gnp_put_u32(uint8_t *p, uint32_t v)
 
 uint16_t gnp_get_u16(const uint8_t *p)
 {
-    return (uint16_t)(p[0] | (p[1] << 8));
+    /* In unsigned arithmetic: with a 16-bit int (AVR), p[1] << 8 as an int
+     * overflows for p[1] >= 128. */
+    return (uint16_t)((unsigned)p[0] | ((unsigned)p[1] << 8));
 }
 
 uint32_t gnp_get_u32(const uint8_t *p)

@@ -131,8 +131,9 @@ char *io_export_header_text(const gnp_genome_t *g, const io_genome_meta_t *meta_
     io_strbuf_printf(&o,
                "/*\n"
                " * Include this header in exactly one C file of the firmware: it defines\n"
-               " * %s (const data, in flash).  Another file of the same firmware\n"
-               " * may include it after #define GNP_EXPORTED_GENOME_DECLARE_ONLY.\n"
+               " * %s (const data in flash; GNP_ROM: program memory on AVR).\n"
+               " * Another file of the same firmware may include it after\n"
+               " * #define GNP_EXPORTED_GENOME_DECLARE_ONLY.\n"
                " * Check it at boot: gnp_genome_verify(&%s, &fault) == GNP_OK.\n"
                " * Remake it with: gnp export GENOME.json (docs/genome-format.md).\n"
                " */\n",
@@ -184,7 +185,9 @@ char *io_export_header_text(const gnp_genome_t *g, const io_genome_meta_t *meta_
     io_strbuf_printf(&o, "extern const gnp_genome_t %s;\n\n", IO_EXPORT_SYMBOL);
     io_strbuf_printf(&o, "#ifndef GNP_EXPORTED_GENOME_DECLARE_ONLY\n");
     io_strbuf_printf(&o, "/* Q values are Q3.12 raw (value = q / 4096). */\n");
-    io_strbuf_printf(&o, "const gnp_genome_t %s = {\n", IO_EXPORT_SYMBOL);
+    /* GNP_ROM (gnp_rom.h): program memory where that is a separate address
+     * space (AVR); nothing elsewhere, where const data is in flash anyway. */
+    io_strbuf_printf(&o, "const gnp_genome_t %s GNP_ROM = {\n", IO_EXPORT_SYMBOL);
     io_strbuf_printf(&o, "    .format_version = %u,\n", g->format_version);
     io_strbuf_printf(&o, "    .n_subnodes = %u,\n", g->n_subnodes);
     io_strbuf_printf(&o, "    .n_connections = %u,\n", g->n_connections);

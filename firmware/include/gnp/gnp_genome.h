@@ -27,6 +27,7 @@
 
 #include "gnp/gnp_config.h"
 #include "gnp/gnp_fixed.h"
+#include "gnp/gnp_rom.h"
 
 /* Bumped whenever the meaning or layout of gnp_genome_t changes; genome files
  * and generated headers carry it and consumers check it. */
@@ -74,6 +75,17 @@ typedef struct {
     uint32_t checksum;       /* gnp_genome_checksum(), 0 if not computed */
     gnp_node_t node[GNP_MAX_NODES];
 } gnp_genome_t;
+
+/* Reading a const genome: the core reads every const gnp_genome_t through
+ * gnp_rom.h (its scalars with gnp_rom_u8/u16/u32, its nodes with this), so
+ * the same code runs where the genome lives in program memory (AVR);
+ * elsewhere these are plain loads and cost nothing. */
+/* Node i (< GNP_MAX_NODES): a pointer into the genome, or to *copy filled
+ * from program memory (valid until *copy is reused). */
+static inline const gnp_node_t *gnp_genome_node(const gnp_genome_t *g, unsigned i, gnp_node_t *copy)
+{
+    return (const gnp_node_t *)gnp_rom_read(&g->node[i], copy, sizeof *copy);
+}
 
 /* Why a genome (or a learning setting) was rejected.  ORDER STATUS:
  * gnp_status_name() follows. */
