@@ -1,6 +1,7 @@
 /*
  * emu_main.c - the emulator replay image (QEMU microbit, mps2-an385,
- * netduinoplus2, RV32 virt):
+ * netduinoplus2, RV32 virt; simavr's ATmega1284P, through
+ * firmware/tools/simavr_semihost.c):
  * replays a recorded trace through the same control step the robot runs
  * and writes the result file, over semihosting.
  *
@@ -13,7 +14,8 @@
  *
  * Built with GNP_EMU_BENCH, it also meters every control step (run QEMU
  * with -icount shift=10,align=off,sleep=off): with SysTick on Cortex-M,
- * with the minstret counter on RV32, and prints one line:
+ * with the minstret counter on RV32, with the cycles simavr_semihost
+ * counts on AVR, and prints one line:
  *   bench: steps N sum_ticks S max_ticks M min_ticks m overhead_ticks O
  * which `make firmware-bench` turns into instructions.
  */
@@ -86,6 +88,19 @@ static uint32_t bench_clock(void)
                      ".option pop\n"
                      : "=r"(v));
     return v;
+}
+#elif defined(__AVR__)
+/* The AVR has no cycle counter to read: the runner's (SYS_ELAPSED,
+ * firmware/tools/simavr_semihost.c), which counts simavr's cycles. */
+#define BENCH_MASK 0xFFFFFFFFu
+
+static void bench_clock_start(void)
+{
+}
+
+static uint32_t bench_clock(void)
+{
+    return gnp_sh_elapsed();
 }
 #else
 /* SysTick, the one timer every Cortex-M has (ARMv6-M / ARMv7-M ARM, B3.3). */

@@ -9,10 +9,12 @@
 #define SYS_FLEN 0x0Cu
 #define SYS_GET_CMDLINE 0x15u
 #define SYS_EXIT_EXTENDED 0x20u
+#define SYS_ELAPSED 0x30u
 #define ADP_STOPPED_APPLICATION_EXIT 0x20026u
 
 /* The host reads and writes the block behind the argument register, hence
- * the memory clobber. */
+ * the memory clobber.  Pointers go into the 32-bit words of a block through
+ * uintptr_t: they are 16 bits on AVR. */
 #if defined(__riscv)
 /* RISC-V semihosting: a0 = operation, a1 = block, and the ebreak between
  * the two marker instructions QEMU looks for; all three uncompressed, and
@@ -32,6 +34,27 @@ static uint32_t semihost(uint32_t op, const void *arg)
                      : "r"(a1)
                      : "memory");
     return a0;
+}
+#elif defined(__AVR__)
+#include <avr/io.h>
+/* AVR under simavr, which has no semihosting: firmware/tools/simavr_run.c
+ * serves the same operations (and argument blocks) through three of the
+ * ATmega's general-purpose I/O registers.  GPIOR1 and GPIOR2 take the
+ * address of a two-word call block {operation, argument}; writing GPIOR0
+ * is the trap: the runner performs the call before the next instruction
+ * and leaves the result in the block's first word. */
+static uint32_t semihost(uint32_t op, const void *arg)
+{
+    volatile uint32_t call[2];
+    uintptr_t at = (uintptr_t)call;
+    call[0] = op;
+    call[1] = (uint32_t)(uintptr_t)arg;
+    GPIOR1 = (uint8_t)(at & 0xFFu);
+    GPIOR2 = (uint8_t)(at >> 8);
+    __asm__ volatile("" ::: "memory");
+    GPIOR0 = 1u;
+    __asm__ volatile("" ::: "memory");
+    return call[0];
 }
 #else
 static uint32_t semihost(uint32_t op, const void *arg)
@@ -55,7 +78,7 @@ static uint32_t length(const char *s)
 int32_t gnp_sh_open(const char *path, uint32_t mode)
 {
     uint32_t block[3];
-    block[0] = (uint32_t)path;
+    block[0] = (uint32_t)(uintptr_t)path;
     block[1] = mode;
     block[2] = length(path);
     return (int32_t)semihost(SYS_OPEN, block);
@@ -84,7 +107,7 @@ static int transfer(uint32_t op, int32_t fd, uintptr_t buf, uint32_t n)
         if (left >= n) {
             return -1;
         }
-        buf += n - left;
+        buf += (uintptr_t)(n - left);
         n = left;
     }
     return 0;
@@ -110,7 +133,7 @@ int32_t gnp_sh_flen(int32_t fd)
 int gnp_sh_cmdline(char *buf, uint32_t size)
 {
     uint32_t block[2];
-    block[0] = (uint32_t)buf;
+    block[0] = (uint32_t)(uintptr_t)buf;
     block[1] = size;
     return (semihost(SYS_GET_CMDLINE, block) == 0u) ? 0 : -1;
 }
@@ -118,6 +141,13 @@ int gnp_sh_cmdline(char *buf, uint32_t size)
 void gnp_sh_puts(const char *s)
 {
     (void)semihost(SYS_WRITE0, s);
+}
+
+uint32_t gnp_sh_elapsed(void)
+{
+    uint32_t block[2] = {0u, 0u}; /* the host writes the count here */
+    (void)semihost(SYS_ELAPSED, block);
+    return block[0];
 }
 
 void gnp_sh_exit(uint32_t code)

@@ -38,6 +38,9 @@ int gnp_sh_cmdline(char *buf, uint32_t size);
 unsigned gnp_sh_split_words(char *line, char *words[], unsigned max);
 /* Write a NUL-terminated string to QEMU's stdout (SYS_WRITE0). */
 void gnp_sh_puts(const char *s);
+/* SYS_ELAPSED: the low 32 bits of the host's tick count since the start
+ * (simavr_semihost: the AVR's cycles; the AVR bench image's clock). */
+uint32_t gnp_sh_elapsed(void);
 /* SYS_EXIT_EXTENDED: QEMU exits with this status. */
 void gnp_sh_exit(uint32_t code) __attribute__((noreturn));
 
