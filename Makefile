@@ -31,6 +31,10 @@ ARM_NM   ?= arm-none-eabi-nm
 RV_CC    ?= riscv64-unknown-elf-gcc
 RV_SIZE  ?= riscv64-unknown-elf-size
 RV_NM    ?= riscv64-unknown-elf-nm
+AVR_CC   ?= avr-gcc
+AVR_SIZE ?= avr-size
+AVR_NM   ?= avr-nm
+AVR_OBJDUMP ?= avr-objdump
 QEMU     ?= qemu-system-arm
 QEMU_RV32 ?= qemu-system-riscv32
 CLANG    ?= clang
@@ -145,6 +149,9 @@ endif
 median3_bytes = s=0; for h in $$($(1) -S $(2) | awk '$$4 ~ /^gnp_median3_/ {print $$2}'); do \
 	          s=$$((s + 0x$$h)); done; echo "$(3) core: of which the median-of-3 filter (gnp_median3_*) $$s bytes"
 
+# A comma, for a make function's argument.
+comma := ,
+
 # ---- Debian packages ------------------------------------------------------------
 #
 # make deps installs DEPS_PKGS: everything make test and make train need,
@@ -157,9 +164,13 @@ median3_bytes = s=0; for h in $$($(1) -S $(2) | awk '$$4 ~ /^gnp_median3_/ {prin
 # libnewlib-arm-none-eabi is only a Recommends of gcc-arm-none-eabi, which
 # --no-install-recommends drops: the core needs no libc, but
 # tests/test_check_nomalloc.sh compiles an object that includes <stdio.h>.
+# gcc-avr, avr-libc (its start-up and register headers; no libc is linked)
+# and libsimavr-dev (simavr as a library, which the AVR runner links): the
+# AVR replay image and its emulator; simavr's own command line is not used.
 
 DEPS_PKGS  := libbox2d-dev libcmocka-dev libcjson-dev libinih-dev qemu-system-arm qemu-system-misc \
               gcc-arm-none-eabi libnewlib-arm-none-eabi gcc-riscv64-unknown-elf \
+              gcc-avr avr-libc libsimavr-dev \
               python3-matplotlib python3-scipy python3-numpy graphviz fonts-dejavu-core groff-base \
               clang libclang-rt-dev openmpi-bin libopenmpi-dev valgrind
 BENCH_MPI_PKGS := time
@@ -322,18 +333,21 @@ INSTALL_DATA    := $(ARENA_FILES) $(PRESET_FILES) $(WALL_FOLLOWER) $(ANALYSIS_SC
 #   mps2      QEMU -M mps2-an385 (Cortex-M3): the same replay
 #   netduino  QEMU -M netduinoplus2 (STM32F405, Cortex-M4): the same replay
 #   rv32      QEMU -M virt (RV32IMC, riscv64-unknown-elf-gcc): the same replay
+#   avr       simavr's ATmega1284P (avr-gcc, 16-bit int), run by
+#             firmware/tools/simavr_semihost.c: the same replay
 #   robotemu  the robot firmware on QEMU microbit, its board port fed by a trace
 # Objects shared by all images of a target go to $(B)/fw/<target>/; the main
 # object, which compiles a genome in, to $(B)/fw/<target>/<tag>/, where tag
 # is g-<GENOME> for genomes/<GENOME>.h and t-<name> for the tests' genomes.
 
 EMU_DIR          := $(B)/emu
-FW_TARGETS       := robot microbit mps2 netduino rv32 robotemu
+FW_TARGETS       := robot microbit mps2 netduino rv32 avr robotemu
 FW_CPU_robot     := cortex-m0plus
 FW_CPU_microbit  := cortex-m0
 FW_CPU_mps2      := cortex-m3
 FW_CPU_netduino  := cortex-m4
 FW_CPU_rv32      := rv32imc
+FW_CPU_avr       := atmega1284p
 FW_CPU_robotemu  := cortex-m0
 FW_LD_robot      := $(PORT)/robot_kl02.ld
 FW_LD_microbit   := $(PORT)/emu_microbit.ld
@@ -351,12 +365,35 @@ FW_CC_rv32       = $(RV_CC)
 FW_ARCH_rv32     := -march=rv32imc -mabi=ilp32 -mcmodel=medany -msmall-data-limit=0
 FW_SIZE_rv32     = $(RV_SIZE)
 FW_NM_rv32       = $(RV_NM)
+# Each target's call-graph files for the stack report and its link: GCC's
+# -fcallgraph-info and the project's linker scripts, except on AVR (below).
+$(foreach t,robot microbit mps2 netduino rv32 robotemu,$(eval FW_CG_$(t) := -fcallgraph-info=su)\
+    $(eval FW_CG_FILE_$(t) := ci)$(eval FW_LINK_$(t) = $$(FW_LDFLAGS) -T$$(FW_LD_$(t))))
+# AVR: avr-gcc 5 has no -fcallgraph-info, so the stack report reads the
+# image's disassembly and the -fstack-usage files; avr-libc's start-up
+# (vectors, stack pointer, .data and .bss) with avr-gcc's default linker
+# script, no libc (-nodefaultlibs), and the ATmega1284P's 128 KB flash and
+# 16 KB RAM as the linker's regions, so that .data and .bss must fit.
+FW_CC_avr        = $(AVR_CC)
+FW_ARCH_avr      := -mmcu=$(FW_CPU_avr)
+FW_SIZE_avr      = $(AVR_SIZE)
+FW_NM_avr        = $(AVR_NM)
+FW_CG_avr        :=
+FW_CG_FILE_avr   := su
+FW_AVR_FLASH     := 131072
+FW_AVR_RAM       := 16384
+FW_LINK_avr      := -nodefaultlibs -Wl,--gc-sections -Wl,--defsym=__TEXT_REGION_LENGTH__=$(FW_AVR_FLASH) \
+                    -Wl,--defsym=__DATA_REGION_ORIGIN__=0x800100 -Wl,--defsym=__DATA_REGION_LENGTH__=$(FW_AVR_RAM)
+FW_REPORT_ARGS_avr = --objdump $(AVR_OBJDUMP) --flash-budget $(FW_AVR_FLASH) --ram-budget $(FW_AVR_RAM)
 FW_BASE_SRCS     := $(FW_SRCS) $(PORT)/gnp_startup.c $(PORT)/gnp_mem.c
 FW_SRCS_robot    := $(FW_BASE_SRCS) $(PORT)/port_kl02.c
 FW_SRCS_microbit := $(FW_BASE_SRCS) $(TRACE_SRCS) $(PORT)/gnp_semihost.c
 FW_SRCS_mps2     := $(FW_SRCS_microbit)
 FW_SRCS_netduino := $(FW_SRCS_microbit)
 FW_SRCS_rv32     := $(FW_SRCS_microbit)
+# No gnp_startup.c on AVR (avr-libc's start-up); gnp_rom_avr.c reads the
+# genome from program memory (gnp/gnp_rom.h).
+FW_SRCS_avr      := $(FW_SRCS) $(PORT)/gnp_mem.c $(TRACE_SRCS) $(PORT)/gnp_semihost.c $(PORT)/gnp_rom_avr.c
 # The robot firmware itself on an emulated board (port_semihost.c).
 FW_SRCS_robotemu := $(FW_BASE_SRCS) $(PORT)/port_semihost.c $(TRACE)/gnp_trace.c $(PORT)/gnp_semihost.c
 FW_MAIN_robot    := robot_main
@@ -369,8 +406,10 @@ FW_INDIRECT_robot  := --indirect gnp_agent_step=
 FW_INDIRECT_replay := --indirect gnp_agent_step= --indirect gnp_replay_run=emu_read,emu_write \
                       --indirect metered_step=
 FW_INDIRECT_bench  := $(subst metered_step=,metered_step=bench_clock,$(FW_INDIRECT_replay))
+# avr-gcc inlines metered_step into gnp_replay_run.
+FW_INDIRECT_bench_avr := $(subst emu_read,emu_read$(comma)bench_clock,$(FW_INDIRECT_replay))
 FW_IMG_CFLAGS := $(STRICT) -Os -ffunction-sections -fdata-sections -ffreestanding \
-                 -fstack-usage -fcallgraph-info=su $(FW_INC) -I$(TRACE) -I$(PORT)
+                 -fstack-usage $(FW_INC) -I$(TRACE) -I$(PORT)
 FW_LDFLAGS    := -nostdlib -L$(PORT) -Wl,--gc-sections
 # Budgets of the robot image (issue 6) and the goals reported against.
 FW_FLASH_BUDGET := 32768
@@ -392,7 +431,11 @@ GENOME_SIGNAL = $(shell $(PYTHON) -c "import json, sys; d = json.load(open(sys.a
 FW_TAG_DEFS_g-$(GENOME) = $(if $(filter median3,$(GENOME_SIGNAL)),-DGNP_ROBOT_MEDIAN3=1)
 
 # make firmware's reports for GENOME.
-FW_EMU_TARGETS := microbit mps2 netduino rv32
+FW_EMU_TARGETS := microbit mps2 netduino rv32 avr
+# The AVR's emulator: simavr (Debian's libsimavr) with the semihosting
+# calls of the replay images (docs/firmware.md, "AVR").
+SIMAVR_SEMIHOST := $(EMU_DIR)/tools/simavr_semihost
+SIMAVR_CFLAGS   := -std=c11 -D_POSIX_C_SOURCE=200809L $(HOST_WARN) -O2 -isystem /usr/include/simavr
 FW_REPORTS := $(B)/fw/robot/g-$(GENOME)/robot.report \
               $(FW_EMU_TARGETS:%=$(B)/fw/%/g-$(GENOME)/replay.report)
 # The tests' genomes: a random 61-node genome and the worst case of the
@@ -400,7 +443,7 @@ FW_REPORTS := $(B)/fw/robot/g-$(GENOME)/robot.report \
 # exported with gnp export like any other genome.
 EMU_GENOMES := emu-rand1 emu-rand2 emu-worst
 # What emu-test needs built; tests/test_emu.sh does the comparisons.
-EMU_TEST_PREREQS := $(GNP) $(FW_REPORT) \
+EMU_TEST_PREREQS := $(GNP) $(FW_REPORT) $(SIMAVR_SEMIHOST) \
     $(foreach g,emu-rand1 emu-rand2,$(foreach t,$(FW_EMU_TARGETS),$(B)/fw/$(t)/t-$(g)/replay.elf)) \
     $(B)/fw/robot/t-emu-rand1/robot.elf $(B)/fw/robotemu/t-emu-rand1/robot.elf \
     $(B)/fw/robotemu/t-emu-rand1-median3/robot.elf \
@@ -568,7 +611,8 @@ MUTATION_ENV = B=$(B) MAKE=$(MAKE) MUTATION_JOBS=$(MUTATION_JOBS) \
 # What the scripts get besides B, PYTHON and QEMU: the robot's budgets
 # (tests/test_emu.sh), and mutate.py's lists for its sample
 # (tests/test_mutation.sh).
-TEST_SCRIPT_ENV = FW_ROBOT_LIMITS="$(FW_ROBOT_LIMITS)" MUTATION_UNIT_TESTS="$(MUTATION_UNIT_TESTS)"
+TEST_SCRIPT_ENV = FW_ROBOT_LIMITS="$(FW_ROBOT_LIMITS)" MUTATION_UNIT_TESTS="$(MUTATION_UNIT_TESTS)" \
+                  SIMAVR_SEMIHOST=$(SIMAVR_SEMIHOST)
 
 # make train's and make reproduce's command lines.
 TRAIN_FLAGS = --preset $(PRESET) $(if $(GENERATIONS),--generations $(GENERATIONS)) \
@@ -602,8 +646,8 @@ help:
 	@echo "make train           train a controller (PRESET GENERATIONS POPULATION SEED THREADS RUN)"
 	@echo "make gnp             the gnp program (build/gnp; gnp --help lists its commands)"
 	@echo "make firmware        robot and emulator images for GENOME (default trained), sizes, stack"
-	@echo "make emu-test        replay traces on the host and under QEMU (M0, M3, M4, RV32), byte for byte"
-	@echo "make firmware-bench  instructions per control step on the emulated Cortex-M0 / M3 / M4 and RV32"
+	@echo "make emu-test        replay traces on the host, under QEMU (M0, M3, M4, RV32) and simavr (AVR), byte for byte"
+	@echo "make firmware-bench  instructions per control step on the emulated Cortex-M0 / M3 / M4 and RV32, AVR cycles"
 	@echo "make closed-loop     GENOME's robot firmware under QEMU drives the simulated robot; CSV = host run's"
 	@echo "make bench           simulator robot-steps/s and callgrind instructions per step, by part"
 	@echo "make bench-train     the same split for the default training's own episodes (6 min)"
@@ -1053,7 +1097,7 @@ define FW_OBJ_RULE
 $(B)/fw/$(1)/%.o: %.c | deps
 	@mkdir -p $$(@D)
 	$$(call msg,CC-$(1),$$<)
-	$$(Q)$$(FW_CC_$(1)) $$(FW_ARCH_$(1)) $$(FW_IMG_CFLAGS) $$(FW_EXTRA) $$(DEPFLAGS) -c $$< -o $$@
+	$$(Q)$$(FW_CC_$(1)) $$(FW_ARCH_$(1)) $$(FW_IMG_CFLAGS) $$(FW_CG_$(1)) $$(FW_EXTRA) $$(DEPFLAGS) -c $$< -o $$@
 endef
 $(foreach t,$(FW_TARGETS),$(eval $(call FW_OBJ_RULE,$(t))))
 
@@ -1063,18 +1107,18 @@ define FW_IMAGE_RULE
 $(B)/fw/$(1)/$(2)/$(4).o: $(PORT)/$(FW_MAIN_$(4)).c $(3) | deps
 	@mkdir -p $$(@D)
 	$$(call msg,CC-$(1),$$@)
-	$$(Q)$$(FW_CC_$(1)) $$(FW_ARCH_$(1)) $$(FW_IMG_CFLAGS) $$(FW_DEFS_$(4)) $$(FW_TAG_DEFS_$(2)) \
+	$$(Q)$$(FW_CC_$(1)) $$(FW_ARCH_$(1)) $$(FW_IMG_CFLAGS) $$(FW_CG_$(1)) $$(FW_DEFS_$(4)) $$(FW_TAG_DEFS_$(2)) \
 	    -DGNP_GENOME_HEADER='"$(abspath $(3))"' $$(DEPFLAGS) -c $$< -o $$@
 $(B)/fw/$(1)/$(2)/$(4).elf: $(B)/fw/$(1)/$(2)/$(4).o $$(FW_SRCS_$(1):%.c=$(B)/fw/$(1)/%.o) \
     $$(FW_LD_$(1)) $(PORT)/gnp_sections.ld
 	$$(call msg,LINK,$$@)
-	$$(Q)$$(FW_CC_$(1)) $$(FW_ARCH_$(1)) $$(FW_LDFLAGS) -T$$(FW_LD_$(1)) -Wl,-Map=$$(@:.elf=.map) \
+	$$(Q)$$(FW_CC_$(1)) $$(FW_ARCH_$(1)) $$(FW_LINK_$(1)) -Wl,-Map=$$(@:.elf=.map) \
 	    $$(filter %.o,$$^) -lgcc -o $$@
 $(B)/fw/$(1)/$(2)/$(4).report: $(B)/fw/$(1)/$(2)/$(4).elf $(FW_REPORT)
 	$$(Q)$(PYTHON) $(FW_REPORT) --name "$(1) ($(FW_CPU_$(1)), $(4), $(2))" --elf $$< \
-	    --size $$(FW_SIZE_$(1)) --nm $$(FW_NM_$(1)) $(FW_INDIRECT_$(4)) \
-	    $(if $(filter robot,$(1)),$(FW_ROBOT_LIMITS)) \
-	    $$(@:.report=.ci) $$(FW_SRCS_$(1):%.c=$(B)/fw/$(1)/%.ci) > $$@.tmp || \
+	    --size $$(FW_SIZE_$(1)) --nm $$(FW_NM_$(1)) $(or $(FW_INDIRECT_$(4)_$(1)),$(FW_INDIRECT_$(4))) \
+	    $(if $(filter robot,$(1)),$(FW_ROBOT_LIMITS)) $$(FW_REPORT_ARGS_$(1)) \
+	    $$(@:.report=.$(FW_CG_FILE_$(1))) $$(FW_SRCS_$(1):%.c=$(B)/fw/$(1)/%.$(FW_CG_FILE_$(1))) > $$@.tmp || \
 	    { cat $$@.tmp; rm -f $$@.tmp; exit 1; }
 	$$(Q)mv $$@.tmp $$@
 endef
@@ -1084,6 +1128,10 @@ $(B)/emu/tools/test_trace_genome: $(B)/test/tests/test_trace_genome.o $(B)/test/
 	@mkdir -p $(@D)
 	$(call msg,LINK,$@)
 	$(Q)$(CC) $(SAN) $^ $(CMOCKA_LIBS) -lcjson -lm -o $@
+$(SIMAVR_SEMIHOST): firmware/tools/simavr_semihost.c | deps
+	@mkdir -p $(@D)
+	$(call msg,CC,$<)
+	$(Q)$(CC) $(SIMAVR_CFLAGS) $< -o $@ -lsimavr
 $(EMU_DIR)/genomes/emu-rand%.json: $(B)/emu/tools/test_trace_genome
 	@mkdir -p $(@D)
 	$(Q)$< random $* $@
@@ -1151,7 +1199,8 @@ firmware: deps
 	@cat $(FW_REPORTS)
 
 emu-test: deps $(EMU_TEST_PREREQS)
-	@B=$(B) QEMU=$(QEMU) QEMU_RV32=$(QEMU_RV32) PYTHON=$(PYTHON) FW_ROBOT_LIMITS="$(FW_ROBOT_LIMITS)" tests/test_emu.sh
+	@B=$(B) QEMU=$(QEMU) QEMU_RV32=$(QEMU_RV32) PYTHON=$(PYTHON) FW_ROBOT_LIMITS="$(FW_ROBOT_LIMITS)" \
+	    SIMAVR_SEMIHOST=$(SIMAVR_SEMIHOST) tests/test_emu.sh
 
 # make mutation (docs/testing.md): every mutation of tests/mutate.py's
 # catalogue, one at a time on a temporary copy of the tree (this tree is
@@ -1182,14 +1231,15 @@ $(B)/rv32/%.o: %.c | deps
 	$(Q)$(RV_CC) $(RV_FLAGS) $(DEPFLAGS) -c $< -o $@
 $(B)/rv32/$(PORT)/gnp_mem.o: RV_FLAGS += -fno-tree-loop-distribute-patterns
 
-firmware-bench: deps $(GNP) $(BENCH_IMAGES) $(RV_OBJS) \
+firmware-bench: deps $(GNP) $(BENCH_IMAGES) $(RV_OBJS) $(SIMAVR_SEMIHOST) \
     $(EMU_DIR)/genomes/emu-rand1.json $(EMU_DIR)/genomes/emu-worst.json
 	@if [ -f $(GENOME_H:.h=.json) ]; then $(MAKE) --no-print-directory $(GENOME_BENCH_IMAGES); fi
 	@if [ -f $(GENOME_H:.h=.json) ]; then g=$(GENOME); else g=; \
 	  echo "firmware-bench: no $(GENOME_H:.h=.json): GENOME=$(GENOME) is not measured, only the tests' genomes" \
 	       "(make train writes genomes/trained.json)"; \
 	fi; \
-	B=$(B) QEMU=$(QEMU) QEMU_RV32=$(QEMU_RV32) GENOME=$$g BENCH_STEPS=$(FW_BENCH_STEPS) tests/test_emu_bench.sh
+	B=$(B) QEMU=$(QEMU) QEMU_RV32=$(QEMU_RV32) SIMAVR_SEMIHOST=$(SIMAVR_SEMIHOST) GENOME=$$g \
+	    BENCH_STEPS=$(FW_BENCH_STEPS) tests/test_emu_bench.sh
 	@$(RV_SIZE) -t $(FW_SRCS:%.c=$(B)/rv32/%.o) | \
 	    awk '/TOTALS/ {printf "RISC-V rv32imc core (-Os): text %d, data %d, bss %d bytes\n", $$1, $$2, $$3}'
 	@$(call median3_bytes,$(RV_NM),$(FW_SRCS:%.c=$(B)/rv32/%.o),RISC-V rv32imc)
@@ -1266,10 +1316,18 @@ $(B)/arm/tools/agent_size.o: firmware/include/gnp/gnp_agent.h | deps
 	$(Q)printf '#include "gnp/gnp_agent.h"\nconst char gnp_agent_size[sizeof(gnp_agent_t)] = {0};\n' | \
 	  $(ARM_CC) $(ARM_CFLAGS) -x c -c - -o $@
 
-sizes: $(B)/host/tools/gnp_sizes $(B)/arm/libgnp.a $(B)/arm/tools/agent_size.o
+# The same on AVR, whose 16-bit int and byte alignment pack it tighter.
+$(B)/avr/tools/agent_size.o: firmware/include/gnp/gnp_agent.h | deps
+	@mkdir -p $(@D)
+	$(Q)printf '#include "gnp/gnp_agent.h"\nconst char gnp_agent_size[sizeof(gnp_agent_t)] = {0};\n' | \
+	  $(AVR_CC) $(FW_ARCH_avr) $(STRICT) $(FW_INC) -x c -c - -o $@
+
+sizes: $(B)/host/tools/gnp_sizes $(B)/arm/libgnp.a $(B)/arm/tools/agent_size.o $(B)/avr/tools/agent_size.o
 	@$(B)/host/tools/gnp_sizes
 	@hex=$$($(ARM_NM) -S $(B)/arm/tools/agent_size.o | awk '/gnp_agent_size/ {print $$2}'); \
 	  printf 'agent state on Cortex-M0+: %d bytes RAM\n' "0x$$hex"
+	@hex=$$($(AVR_NM) -S $(B)/avr/tools/agent_size.o | awk '/gnp_agent_size/ {print $$2}'); \
+	  printf 'agent state on AVR: %d bytes RAM\n' "0x$$hex"
 	@$(ARM_SIZE) -t $(B)/arm/libgnp.a | awk '/TOTALS/ {printf "Cortex-M0+ core: text %d, data %d, bss %d bytes\n", $$1, $$2, $$3}'
 	@$(call median3_bytes,$(ARM_NM),$(B)/arm/libgnp.a,Cortex-M0+)
 

@@ -88,9 +88,11 @@ def need(pattern, text, what):
 
 # The images make firmware reports, with their table labels.
 IMAGES = {"robot": "robot (M0+)", "microbit": "microbit (M0)", "mps2": "mps2 (M3)", "netduino": "netduino (M4)",
-          "rv32": "rv32 (RV32IMC)"}
+          "rv32": "rv32 (RV32IMC)", "avr": "avr (ATmega1284P)"}
 # make firmware-bench's machines, as its table's columns name them.
-BENCH_MACHINES = {"microbit": "M0", "mps2": "M3", "netduino": "M4", "rv32": "RV32IMC"}
+BENCH_MACHINES = {"microbit": "M0", "mps2": "M3", "netduino": "M4", "rv32": "RV32IMC", "avr": "AVR (cycles)"}
+# An ATmega328P's RAM, against which the AVR image is judged.
+AVR_SMALL_RAM = 2048
 
 
 def read_firmware(text):
@@ -124,6 +126,7 @@ def read_sizes(text):
     s["agent_host"], s["nodes"], s["m"], s["w"], s["q_tables"] = (int(x) for x in m.groups())
     s["genome"] = int(need(r"^genome \(gnp_genome_t\): (\d+) bytes", text, "make sizes").group(1))
     s["agent_m0"] = int(need(r"^agent state on Cortex-M0\+: (\d+) bytes RAM", text, "make sizes").group(1))
+    s["agent_avr"] = int(need(r"^agent state on AVR: (\d+) bytes RAM", text, "make sizes").group(1))
     m = need(r"^Cortex-M0\+ core: text (\d+), data (\d+), bss (\d+) bytes", text, "make sizes")
     s["core_text"], s["core_data"], s["core_bss"] = (int(x) for x in m.groups())
     s["core_median3"] = int(need(r"^Cortex-M0\+ core: of which the median-of-3 filter \(gnp_median3_\*\) (\d+) bytes",
@@ -271,7 +274,7 @@ def fw_row(f, machine, label):
 
 
 def block_firmware_bench(f):
-    out = ["| trace (mean / max instructions) | steps | " + " | ".join(BENCH_MACHINES.values()) + " |",
+    out = ["| trace (mean / max instructions; AVR: cycles) | steps | " + " | ".join(BENCH_MACHINES.values()) + " |",
            "|---|---:|" + "---:|" * len(BENCH_MACHINES)]
     for text, label in FW_BENCH_ROWS:
         cells = [fw_row(f, m, label) for m in BENCH_MACHINES]
@@ -302,6 +305,23 @@ def block_riscv(f):
             f"(`riscv64-unknown-elf-gcc -march=rv32imc -mabi=ilp32 -Os -ffreestanding -nostdlib`) is text "
             f"{rv['text']}, data {rv['data']}, bss {rv['bss']} bytes ({rv['median3']} of them the median-of-3 "
             "filter) and links with `-nostdlib -lgcc` (`build/rv32/core.elf`)."]
+
+
+def block_avr(f):
+    a = f["firmware"]["avr"]
+    label = "trained, episode, learning on"
+    cycles, m0 = fw_row(f, "avr", label)["mean"], fw_row(f, "microbit", label)["mean"]
+    over = a["ram"] - AVR_SMALL_RAM
+    fits = (f"fits the {n(AVR_SMALL_RAM)} bytes of an ATmega328P with {n(-over)} to spare" if over <= 0 else
+            f"does not fit the {n(AVR_SMALL_RAM)} bytes of an ATmega328P: it is {n(over)} bytes over")
+    return [f"On the ATmega1284P the replay image is {n(a['flash'])} bytes of flash, the genome in program "
+            f"memory among them, and {n(a['ram'])} bytes of RAM: .data {a['data']} (avr-gcc copies every other "
+            f"constant, tables and strings, into RAM), .bss {a['bss']} (the controller and the replay's buffers) "
+            f"and a worst-case stack of {a['stack']} ({a['chain']}). So the replay image {fits}. Of its .bss, "
+            f"{f['sizes']['agent_avr']} bytes are the agent's state (`gnp_agent_t`, `make sizes`), what a robot "
+            "keeps in RAM besides its port and the control step's stack. A control step "
+            f"of the trained genome in the implementation episode, learning on, takes {cycles:.0f} cycles on "
+            f"average, {cycles / m0:.1f} times the Cortex-M0's {m0:.0f} instructions."]
 
 
 def block_core_sizes(f):
@@ -355,7 +375,7 @@ def block_soak(f):
 
 
 BLOCKS = {"firmware-images": block_firmware_images, "firmware-bench": block_firmware_bench,
-          "riscv": block_riscv, "core-sizes": block_core_sizes,
+          "riscv": block_riscv, "avr": block_avr, "core-sizes": block_core_sizes,
           "readme-sizes": block_readme_sizes, "bench-parts": block_bench_parts,
           "trainer-overhead": block_trainer_overhead, "soak": block_soak}
 

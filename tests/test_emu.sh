@@ -5,17 +5,18 @@
 # extreme rates, an ablation, an empty trace; simulated episodes, learning
 # on and off) and two genomes: replay on the host
 # (gnp replay) and in QEMU on microbit (Cortex-M0), mps2-an385 (Cortex-M3),
-# netduinoplus2 (Cortex-M4) and virt (RV32IMC) (tests/emu_machines.sh),
-# compare the result files byte for byte and check QEMU's exit
-# status.  Then the boot check: the same images with one byte of the genome
+# netduinoplus2 (Cortex-M4) and virt (RV32IMC), and in simavr on an
+# ATmega1284P (AVR, 16-bit int) (tests/emu_machines.sh), compare the result
+# files byte for byte and check the emulator's exit status.  Then the boot check: the same images with one byte of the genome
 # flipped in the ELF must report the genome as rejected and keep the wheels
 # at zero.  Then bad input must fail with the documented codes, and the
 # robot image must fit its budget.
 #
 # Needs (make emu-test builds them): $B/gnp, the replay images
-# $B/fw/{microbit,mps2,netduino,rv32}/t-emu-rand{1,2}/replay.elf, $B/fw/robot/t-emu-rand1,
+# $B/fw/{microbit,mps2,netduino,rv32,avr}/t-emu-rand{1,2}/replay.elf, $B/fw/robot/t-emu-rand1,
 # $B/fw/robotemu/t-emu-rand1 (the robot firmware on an emulated board),
-# the genome files $B/emu/genomes/emu-rand{1,2}.json.
+# the genome files $B/emu/genomes/emu-rand{1,2}.json, the AVR runner
+# $B/emu/tools/simavr_semihost.
 set -u
 B=${B:-build}
 . tests/emu_machines.sh
@@ -31,19 +32,17 @@ failures=0
 checks=0
 fail() { echo "test_emu: FAIL: $*" >&2; failures=$((failures + 1)); }
 ok() { checks=$((checks + 1)); }
-tests/need_tools.sh test_emu "$QEMU" "$QEMU_RV32" arm-none-eabi-nm arm-none-eabi-objdump arm-none-eabi-size \
-    riscv64-unknown-elf-nm riscv64-unknown-elf-objdump \
+tests/need_tools.sh test_emu "$QEMU" "$QEMU_RV32" "$SIMAVR_SEMIHOST" arm-none-eabi-nm arm-none-eabi-objdump \
+    arm-none-eabi-size riscv64-unknown-elf-nm riscv64-unknown-elf-objdump avr-nm avr-objdump \
     "$PYTHON" timeout || exit 1
 
 
 # run_qemu TARGET ELF TRACE RESULT: run in $dir (semihosting paths are
-# relative to QEMU's working directory); prints QEMU's exit status.
+# relative to the emulator's working directory); prints its exit status.
 run_qemu() {
     # shellcheck disable=SC2046
-    (cd "$dir" && timeout "$QEMU_TIMEOUT" $(emu_qemu "$1") -nographic \
-        -monitor none -serial none \
-        -semihosting-config "enable=on,target=native,arg=emu_replay,arg=$3,arg=$4" \
-        -kernel "$2" >"$dir/qemu.out" 2>&1)
+    (cd "$dir" && timeout "$QEMU_TIMEOUT" $(emu_command "$1" - "$2" emu_replay "$3" "$4") \
+        >"$dir/qemu.out" 2>&1)
     echo $?
 }
 
@@ -198,16 +197,17 @@ check_rejected() {
         ok
     fi
 }
-# gnp_genome_t on ARM (AAPCS layout; RV32's ilp32 is the same): format_version(2) n_subnodes n_connections
-# n_nodes(2) pad(2) checksum(4), then 42-byte nodes from byte 12 (kind, pad,
-# two 20-byte sub nodes: function, pad, param[2], q, branch[2]{target[2], q[2]}).
-# Byte 292 = node 6, sub node 1, low byte of its QSS: still a valid genome,
-# only the checksum catches it (status 13, GNP_ERR_CHECKSUM).  Byte 4 is
-# n_nodes (status 4, node count); byte 8 the stored checksum itself.
+# emu_genome_bytes: node 6, sub node 1, low byte of its QSS: still a valid
+# genome, only the checksum catches it (status 13, GNP_ERR_CHECKSUM); then
+# n_nodes (status 4, node count) and the stored checksum itself.  On AVR
+# the genome is in program memory (GNP_ROM): there the boot check reads it
+# through gnp_rom_copy().
 for t in $EMU_TARGETS; do
-    check_rejected $t qvalue 292 13
-    check_rejected $t nodes 4 4
-    check_rejected $t checksum 8 13
+    # shellcheck disable=SC2046
+    set -- $(emu_genome_bytes $t)
+    check_rejected $t qvalue "$1" 13
+    check_rejected $t nodes "$2" 4
+    check_rejected $t checksum "$3" 13
 done
 
 # The robot firmware: exit 4 (gnp_port_fault) before its first tick, no wheel output.

@@ -1,14 +1,17 @@
 #!/bin/sh
 # test_emu_bench.sh - instructions per control step on the emulated
 # Cortex-M0 (microbit), Cortex-M3 (mps2-an385), Cortex-M4 (netduinoplus2)
-# and RV32IMC (virt), run by make firmware-bench.
+# and RV32IMC (virt), and cycles on the AVR (simavr's ATmega1284P), run by
+# make firmware-bench.
 #
 # QEMU runs with -icount (align=off,sleep=off): every instruction advances
 # virtual time by 2^shift ns.  On Cortex-M, shift 10 and SysTick at the
 # processor clock: 16.384 ticks per instruction on microbit (16 MHz), 25.6
 # on mps2 (25 MHz), 172.032 on netduinoplus2 (168 MHz); on RV32, shift 0
 # and the minstret counter, which QEMU derives from its instruction count:
-# one per instruction (tests/emu_machines.sh).  Repeatable to the
+# one per instruction (tests/emu_machines.sh).  On AVR, simavr's cycle
+# count (SYS_ELAPSED of firmware/tools/simavr_semihost.c): cycles, which
+# the table marks; most AVR instructions take one or two.  Repeatable to the
 # instruction (docs/firmware.md).  The bench image reads its clock just
 # before and after each gnp_control_step() (the core's step plus the
 # stopped-robot test, about 6 instructions) and subtracts the cost of an
@@ -31,7 +34,7 @@ STEPS=${BENCH_STEPS:-20000}
 dir=$(mktemp -d "${TMPDIR:-/tmp}/gnp_bench.XXXXXX")
 trap 'rm -rf "$dir"' EXIT
 status=0
-tests/need_tools.sh firmware-bench "$QEMU" "$QEMU_RV32" timeout || exit 1
+tests/need_tools.sh firmware-bench "$QEMU" "$QEMU_RV32" "$SIMAVR_SEMIHOST" timeout || exit 1
 if [ -n "${GENOME:-}" ] && [ ! -f "$ROOT/genomes/$GENOME.json" ]; then
     echo "firmware-bench: GENOME=$GENOME but genomes/$GENOME.json does not exist" >&2
     exit 1
@@ -48,10 +51,8 @@ bench() {
     for t in $EMU_TARGETS; do
         per=$(emu_per_instruction $t)
         # shellcheck disable=SC2046
-        line=$(cd "$dir" && timeout 300 $(emu_qemu $t) -icount shift=$(emu_icount $t),align=off,sleep=off \
-            -nographic -monitor none -serial none \
-            -semihosting-config enable=on,target=native,arg=emu_replay,arg=t.trace,arg=emu.res \
-            -kernel "$ROOT/$B/fw/$t/$tag/bench.elf" 2>&1)
+        line=$(cd "$dir" && timeout 300 $(emu_command $t "$(emu_icount $t)" "$ROOT/$B/fw/$t/$tag/bench.elf" \
+            emu_replay t.trace emu.res) 2>&1)
         rc=$?
         if [ $rc -ne 0 ] || ! cmp -s "$dir/host.res" "$dir/emu.res"; then
             echo "firmware-bench: $label on $t: exit $rc or result differs from the host: $line" >&2
@@ -66,7 +67,8 @@ bench() {
     done
 }
 
-echo "firmware-bench: instructions per control step (QEMU -icount, SysTick; synthetic traces $STEPS steps)"
+echo "firmware-bench: instructions per control step (QEMU -icount, SysTick), cycles on avr (simavr);" \
+    "synthetic traces $STEPS steps"
 printf '  %-9s %-34s %6s  %7s %6s %6s\n' machine trace steps mean max min
 R1=$ROOT/$B/emu/genomes/emu-rand1.json
 W=$ROOT/$B/emu/genomes/emu-worst.json

@@ -7,6 +7,7 @@ Usage (make firmware runs it; paths as the Makefile passes them):
                --nm arm-none-eabi-nm [--flash-budget B] [--ram-budget B]
                [--flash-goal B] [--ram-goal B]
                [--indirect CALLER=F1,F2 ...] CI_FILE...
+  fw_report.py ... --objdump avr-objdump SU_FILE...          (AVR)
 
 Sizes come from `size -A` of the linked image: flash = the end of the last
 section loaded into flash (vectors, any gap, text, rodata, .data's initial
@@ -26,6 +27,17 @@ report: then the bound would be a guess.  Indirect calls are resolved with
 --indirect CALLER=TARGETS (the image's callbacks; a caller mapped to nothing,
 CALLER=, is declared never to call through its pointer in this image).
 
+AVR (--objdump): avr-gcc 5 has no -fcallgraph-info, so the call graph is
+read from the linked image's disassembly instead (call and rcall; a jmp or
+rjmp into another function, a tail call; icall, eicall and ijmp, calls
+through a pointer, resolved by --indirect as above), each function
+weighted by its -fstack-usage frame, which on AVR includes the return
+address and the pushed registers.  The root is main (avr-libc's start-up
+calls it with nothing else on the stack); interrupts are never enabled, so
+there is no exception frame and no fault handler on top.  The stack is the
+RAM above .bss (no .stack reserve): --ram-budget, the part's RAM, bounds
+it and must be given.
+
 A goal (--flash-goal, --ram-goal) is checked like a budget: an image that
 misses it fails, the report says which.
 
@@ -33,6 +45,7 @@ Exit status: 0 within budgets and goals, 1 over one or analysis
 impossible, 2 bad arguments.
 """
 import argparse
+import bisect
 import re
 import subprocess
 import sys
@@ -40,6 +53,7 @@ import sys
 EXCEPTION_FRAME_BYTES = 32 + 4
 LIBGCC_LEAF_BYTES = 32
 ROOT = "Reset_Handler"
+AVR_ROOT = "main"
 # The sections loaded into flash: the vector table (Cortex-M) or the entry
 # (RV32, .text.start), the KL02 flash configuration, code and constants.
 FLASH_SECTIONS = (".vectors", ".text.start", ".flash_config", ".text", ".ARM.exidx")
@@ -85,6 +99,71 @@ def load_graph(ci_files):
         if kind != "static":
             raise ReportError(f"{short(title)}: {kind} stack frame, no static bound")
     return frames, edges
+
+
+SU_RE = re.compile(r"^[^\t]*:([^:\t]+)\t(\d+)\t([a-z,]+)$")
+FUNC_RE = re.compile(r"^([0-9a-f]+) <([^>]+)>:$")
+INSN_RE = re.compile(r"^ *([0-9a-f]+):\t(?:[0-9a-f]{2} )+\s*\t(\S+)(?:\t[^;]*; 0x([0-9a-f]+))?")
+
+
+def load_graph_objdump(objdump, elf, su_files):
+    """The AVR call graph: frames from the .su files, edges from the disassembly."""
+    frames = {}
+    for path in su_files:
+        try:
+            text = open(path, encoding="utf-8").read()
+        except OSError as e:
+            raise ReportError(f"{path}: {e.strerror}")
+        for line in text.splitlines():
+            m = SU_RE.match(line)
+            if not m:
+                raise ReportError(f"{path}: not a -fstack-usage line: {line}")
+            name, size, kind = m.group(1), int(m.group(2)), m.group(3)
+            if kind != "static":
+                raise ReportError(f"{name}: {kind} stack frame, no static bound")
+            # Two static functions of one name: the larger frame bounds both.
+            frames[name] = max(size, frames.get(name, 0))
+    lines = subprocess.run([objdump, "-d", elf], check=True, capture_output=True, text=True).stdout.splitlines()
+    # Every labelled address of the code: a transfer's target is named by
+    # the label at or below it (objdump's own comment may name an absolute
+    # symbol that happens to be near, such as a region length).
+    def canon(name):
+        """GCC 5's .su names a clone "f.constprop", its symbol is "f.constprop.2"."""
+        bare = re.sub(r"\.\d+$", "", name)
+        return bare if name not in frames and bare in frames else name
+
+    starts = sorted((int(m.group(1), 16), canon(m.group(2))) for m in map(FUNC_RE.match, lines) if m)
+    addrs = [a for a, _ in starts]
+    edges = {}
+    fn = None
+    for line in lines:
+        m = FUNC_RE.match(line)
+        if m:
+            fn = canon(m.group(2))
+            edges.setdefault(fn, [])
+            continue
+        m = INSN_RE.match(line)
+        # Only the functions the .su files describe have frames; the others
+        # the disassembly shows are the start-up's and libgcc's.
+        if not m or fn not in frames:
+            continue
+        op = m.group(2)
+        if op in ("icall", "eicall", "ijmp", "eijmp"):
+            edges[fn].append("__indirect_call")
+            continue
+        if op not in ("call", "rcall", "jmp", "rjmp") or m.group(3) is None:
+            continue
+        target = int(m.group(3), 16)
+        k = bisect.bisect_right(addrs, target) - 1
+        start, name = starts[k] if k >= 0 else (None, None)
+        if name == fn:
+            # A branch inside the function, or the "rcall ." avr-gcc uses
+            # to reserve two bytes of its frame.
+            continue
+        if start != target:
+            raise ReportError(f"{fn}: {op} into the middle of {name}")
+        edges[fn].append(name)
+    return frames, {f: e for f, e in edges.items() if f in frames}
 
 
 def worst_path(root, frames, edges, indirect, libgcc, linked):
@@ -156,6 +235,7 @@ def main():
     ap.add_argument("--flash-goal", type=int)
     ap.add_argument("--ram-goal", type=int)
     ap.add_argument("--indirect", action="append", default=[])
+    ap.add_argument("--objdump", help="AVR: the call graph from this objdump; the files are .su files")
     ap.add_argument("ci", nargs="+")
     args = ap.parse_args()
 
@@ -170,12 +250,23 @@ def main():
     try:
         secs = section_sizes(args.size, args.elf)
         syms = symbols(args.nm, args.elf)
-        frames, edges = load_graph(args.ci)
+        if args.objdump:
+            if args.ram_budget is None:
+                raise ReportError("--objdump (AVR): the stack is the RAM above .bss, give --ram-budget")
+            frames, edges = load_graph_objdump(args.objdump, args.elf, args.ci)
+        else:
+            frames, edges = load_graph(args.ci)
         # Only libgcc is linked besides our own objects, so any other "__"
-        # routine of the image is one of its helpers.
+        # routine of the image is one of its helpers (on AVR also avr-libc's
+        # start-up, which main never calls).
         libgcc = {s for s in syms if s.startswith("__") and s not in frames}
-        main_bytes, main_chain = worst_path(ROOT, frames, edges, indirect, libgcc, syms)
-        fault_bytes, fault_chain = worst_path(FAULT_ROOT, frames, edges, indirect, libgcc, syms)
+        main_bytes, main_chain = worst_path(AVR_ROOT if args.objdump else ROOT, frames, edges, indirect,
+                                            libgcc, syms)
+        if args.objdump:
+            exception_bytes, fault_bytes = 0, 0
+        else:
+            exception_bytes = EXCEPTION_FRAME_BYTES
+            fault_bytes = worst_path(FAULT_ROOT, frames, edges, indirect, libgcc, syms)[0]
     except (ReportError, subprocess.CalledProcessError) as e:
         print(f"fw_report: {args.name}: {e}", file=sys.stderr)
         return 1
@@ -189,17 +280,18 @@ def main():
     # 0x80000000 on some emulated machines) to the end of the last loaded
     # byte (.data's image follows .text).
     flash = max(addr + size for addr, size in in_flash) - min(addr for addr, _ in in_flash) + data
-    stack = main_bytes + EXCEPTION_FRAME_BYTES + fault_bytes
+    stack = main_bytes + exception_bytes + fault_bytes
     ram = data + bss + stack
 
     print(f"{args.name}: text {text}, data {data}, bss {bss} bytes (+ {reserve} stack reserve)")
     print(f"{args.name}: flash {flash} bytes (image end, any alignment gap included)")
     print(f"{args.name}: worst-case stack {stack} bytes = {main_bytes} (call chain) + "
-          f"{EXCEPTION_FRAME_BYTES} (exception frame) + {fault_bytes} (fault handler)")
+          f"{exception_bytes} (exception frame) + {fault_bytes} (fault handler)")
     print(f"{args.name}:   chain: " + " -> ".join(main_chain))
     print(f"{args.name}: RAM {ram} bytes = data + bss + worst-case stack")
     status = 0
-    if stack > reserve:
+    # AVR has no reserve: there the RAM budget bounds the stack.
+    if (stack > reserve) and not args.objdump:
         print(f"{args.name}: FAIL: worst-case stack {stack} exceeds the {reserve}-byte reserve of the linker script",
               file=sys.stderr)
         status = 1
