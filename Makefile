@@ -435,7 +435,7 @@ FW_EMU_TARGETS := microbit mps2 netduino rv32 avr
 # The AVR's emulator: simavr (Debian's libsimavr) with the semihosting
 # calls of the replay images (docs/firmware.md, "AVR").
 SIMAVR_SEMIHOST := $(EMU_DIR)/tools/simavr_semihost
-SIMAVR_CFLAGS   := -std=c11 -D_POSIX_C_SOURCE=200809L $(HOST_WARN) -O2 -isystem /usr/include/simavr
+SIMAVR_CFLAGS   := -std=c11 -D_POSIX_C_SOURCE=200809L $(HOST_WARN) -O2 -isystem /usr/include/simavr -I$(PORT)
 FW_REPORTS := $(B)/fw/robot/g-$(GENOME)/robot.report \
               $(FW_EMU_TARGETS:%=$(B)/fw/%/g-$(GENOME)/replay.report)
 # The tests' genomes: a random 61-node genome and the worst case of the
@@ -547,9 +547,9 @@ DEPS_PKGS += $(LINT_PKGS)
 FW_LINT_SRCS := $(FW_SRCS) $(TRACE_SRCS) $(addprefix $(PORT)/,gnp_startup.c gnp_mem.c gnp_semihost.c \
                 port_kl02.c port_semihost.c robot_main.c emu_main.c)
 LINT_FW_HDRS := $(addprefix firmware/include/gnp/,gnp_agent.h gnp_assert.h gnp_config.h gnp_control.h \
-                gnp_fixed.h gnp_fuzzy.h gnp_genome.h gnp_reward.h gnp_rng.h gnp_sarsa.h gnp_wheels.h) \
+                gnp_fixed.h gnp_fuzzy.h gnp_genome.h gnp_reward.h gnp_rng.h gnp_rom.h gnp_sarsa.h gnp_wheels.h) \
                 $(TRACE)/gnp_trace.h $(TRACE)/gnp_replay.h \
-                $(addprefix $(PORT)/,gnp_genome_select.h gnp_port.h gnp_robot.h gnp_semihost.h)
+                $(addprefix $(PORT)/,gnp_genome_select.h gnp_port.h gnp_robot.h gnp_semihost.h gnp_semihost_ops.h)
 # Every host C file: the gnp program's (less the trace format, which is
 # firmware's) and the ziggurat's table writer.
 HOST_LINT_SRCS := $(filter-out $(TRACE_SRCS),$(HOST_SRCS)) host_sim/sim/sim_zig_gen.c
@@ -1128,7 +1128,7 @@ $(B)/emu/tools/test_trace_genome: $(B)/test/tests/test_trace_genome.o $(B)/test/
 	@mkdir -p $(@D)
 	$(call msg,LINK,$@)
 	$(Q)$(CC) $(SAN) $^ $(CMOCKA_LIBS) -lcjson -lm -o $@
-$(SIMAVR_SEMIHOST): firmware/tools/simavr_semihost.c | deps
+$(SIMAVR_SEMIHOST): firmware/tools/simavr_semihost.c $(PORT)/gnp_semihost_ops.h | deps
 	@mkdir -p $(@D)
 	$(call msg,CC,$<)
 	$(Q)$(CC) $(SIMAVR_CFLAGS) $< -o $@ -lsimavr

@@ -1,16 +1,7 @@
 /* gnp_semihost.c - raw semihosting calls (see gnp_semihost.h). */
 #include "gnp_semihost.h"
 
-#define SYS_OPEN 0x01u
-#define SYS_CLOSE 0x02u
-#define SYS_WRITE0 0x04u
-#define SYS_WRITE 0x05u
-#define SYS_READ 0x06u
-#define SYS_FLEN 0x0Cu
-#define SYS_GET_CMDLINE 0x15u
-#define SYS_EXIT_EXTENDED 0x20u
-#define SYS_ELAPSED 0x30u
-#define ADP_STOPPED_APPLICATION_EXIT 0x20026u
+#include "gnp_semihost_ops.h"
 
 /* The host reads and writes the block behind the argument register, hence
  * the memory clobber.  Pointers go into the 32-bit words of a block through
@@ -36,23 +27,22 @@ static uint32_t semihost(uint32_t op, const void *arg)
     return a0;
 }
 #elif defined(__AVR__)
-#include <avr/io.h>
-/* AVR under simavr, which has no semihosting: firmware/tools/simavr_run.c
+/* AVR under simavr, which has no semihosting: firmware/tools/simavr_semihost.c
  * serves the same operations (and argument blocks) through three of the
- * ATmega's general-purpose I/O registers.  GPIOR1 and GPIOR2 take the
- * address of a two-word call block {operation, argument}; writing GPIOR0
- * is the trap: the runner performs the call before the next instruction
- * and leaves the result in the block's first word. */
+ * ATmega's general-purpose I/O registers (gnp_semihost_ops.h); the runner
+ * performs the call before the next instruction. */
+#define AVR_REG(addr) (*(volatile uint8_t *)(uintptr_t)(addr))
+
 static uint32_t semihost(uint32_t op, const void *arg)
 {
     volatile uint32_t call[2];
     uintptr_t at = (uintptr_t)call;
     call[0] = op;
     call[1] = (uint32_t)(uintptr_t)arg;
-    GPIOR1 = (uint8_t)(at & 0xFFu);
-    GPIOR2 = (uint8_t)(at >> 8);
+    AVR_REG(GNP_AVR_TRAP_GPIOR1) = (uint8_t)(at & 0xFFu);
+    AVR_REG(GNP_AVR_TRAP_GPIOR2) = (uint8_t)(at >> 8);
     __asm__ volatile("" ::: "memory");
-    GPIOR0 = 1u;
+    AVR_REG(GNP_AVR_TRAP_GPIOR0) = 1u;
     __asm__ volatile("" ::: "memory");
     return call[0];
 }
@@ -81,17 +71,17 @@ int32_t gnp_sh_open(const char *path, uint32_t mode)
     block[0] = (uint32_t)(uintptr_t)path;
     block[1] = mode;
     block[2] = length(path);
-    return (int32_t)semihost(SYS_OPEN, block);
+    return (int32_t)semihost(GNP_SYS_OPEN, block);
 }
 
 int gnp_sh_close(int32_t fd)
 {
     uint32_t block[1];
     block[0] = (uint32_t)fd;
-    return (semihost(SYS_CLOSE, block) == 0u) ? 0 : -1;
+    return (semihost(GNP_SYS_CLOSE, block) == 0u) ? 0 : -1;
 }
 
-/* SYS_READ / SYS_WRITE return the count not transferred.  A pipe (the
+/* GNP_SYS_READ / GNP_SYS_WRITE return the count not transferred.  A pipe (the
  * closed loop, docs/firmware.md) may transfer part of a request: go on until
  * all n bytes moved; a call that moves nothing is the end of the file or an
  * error. */
@@ -115,19 +105,19 @@ static int transfer(uint32_t op, int32_t fd, uintptr_t buf, uint32_t n)
 
 int gnp_sh_read(int32_t fd, uint8_t *buf, uint32_t n)
 {
-    return transfer(SYS_READ, fd, (uintptr_t)buf, n);
+    return transfer(GNP_SYS_READ, fd, (uintptr_t)buf, n);
 }
 
 int gnp_sh_write(int32_t fd, const uint8_t *buf, uint32_t n)
 {
-    return transfer(SYS_WRITE, fd, (uintptr_t)buf, n);
+    return transfer(GNP_SYS_WRITE, fd, (uintptr_t)buf, n);
 }
 
 int32_t gnp_sh_flen(int32_t fd)
 {
     uint32_t block[1];
     block[0] = (uint32_t)fd;
-    return (int32_t)semihost(SYS_FLEN, block);
+    return (int32_t)semihost(GNP_SYS_FLEN, block);
 }
 
 int gnp_sh_cmdline(char *buf, uint32_t size)
@@ -135,27 +125,27 @@ int gnp_sh_cmdline(char *buf, uint32_t size)
     uint32_t block[2];
     block[0] = (uint32_t)(uintptr_t)buf;
     block[1] = size;
-    return (semihost(SYS_GET_CMDLINE, block) == 0u) ? 0 : -1;
+    return (semihost(GNP_SYS_GET_CMDLINE, block) == 0u) ? 0 : -1;
 }
 
 void gnp_sh_puts(const char *s)
 {
-    (void)semihost(SYS_WRITE0, s);
+    (void)semihost(GNP_SYS_WRITE0, s);
 }
 
 uint32_t gnp_sh_elapsed(void)
 {
     uint32_t block[2] = {0u, 0u}; /* the host writes the count here */
-    (void)semihost(SYS_ELAPSED, block);
+    (void)semihost(GNP_SYS_ELAPSED, block);
     return block[0];
 }
 
 void gnp_sh_exit(uint32_t code)
 {
     uint32_t block[2];
-    block[0] = ADP_STOPPED_APPLICATION_EXIT;
+    block[0] = GNP_ADP_STOPPED_APPLICATION_EXIT;
     block[1] = code;
-    (void)semihost(SYS_EXIT_EXTENDED, block);
+    (void)semihost(GNP_SYS_EXIT_EXTENDED, block);
     for (;;) {
         /* not reached under QEMU; on a board without a debugger, stay here */
     }

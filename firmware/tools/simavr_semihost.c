@@ -11,7 +11,8 @@
  *
  * simavr has no semihosting.  The image's half (firmware/port/gnp_semihost.c)
  * puts the address of a two-word call block {operation, argument} in GPIOR1
- * (low byte) and GPIOR2, then writes GPIOR0: that write is the trap.  This
+ * (low byte) and GPIOR2, then writes GPIOR0: that write is the trap
+ * (firmware/port/gnp_semihost_ops.h, which both sides include).  This
  * program then performs the operation on the image's RAM, with the argument
  * blocks of the ARM semihosting specification (32-bit little-endian words),
  * and writes the result into the block's first word before the next
@@ -36,23 +37,7 @@
 #include <sim_elf.h>
 #include <sim_io.h>
 
-/* Data-space addresses of the trap registers, the same on every ATmega
- * this project targets (ATmega328P, ATmega1284P data sheets, register
- * summary). */
-#define TRAP_GPIOR0 0x3Eu
-#define TRAP_GPIOR1 0x4Au
-#define TRAP_GPIOR2 0x4Bu
-
-#define SYS_OPEN 0x01u
-#define SYS_CLOSE 0x02u
-#define SYS_WRITE0 0x04u
-#define SYS_WRITE 0x05u
-#define SYS_READ 0x06u
-#define SYS_FLEN 0x0Cu
-#define SYS_GET_CMDLINE 0x15u
-#define SYS_EXIT_EXTENDED 0x20u
-#define SYS_ELAPSED 0x30u
-#define ADP_STOPPED_APPLICATION_EXIT 0x20026u
+#include "gnp_semihost_ops.h"
 
 #define EXIT_FAULT 11
 #define EXIT_CYCLES 124
@@ -183,7 +168,7 @@ static uint32_t sys_exit(avr_t *avr, runner_t *r, uint32_t block)
     uint32_t reason = arg_word(avr, r, block, 0);
     uint32_t code = arg_word(avr, r, block, 1);
     r->exited = 1;
-    r->exit_code = (reason == ADP_STOPPED_APPLICATION_EXIT) ? (int)(code & 0xFFu) : 1;
+    r->exit_code = (reason == GNP_ADP_STOPPED_APPLICATION_EXIT) ? (int)(code & 0xFFu) : 1;
     return 0;
 }
 
@@ -201,7 +186,8 @@ static uint32_t sys_elapsed(avr_t *avr, runner_t *r, uint32_t block)
 static void on_trap(avr_t *avr, avr_io_addr_t addr, uint8_t v, void *param)
 {
     runner_t *r = param;
-    uint32_t call = (uint32_t)avr->data[TRAP_GPIOR1] | ((uint32_t)avr->data[TRAP_GPIOR2] << 8);
+    uint32_t call = (uint32_t)avr->data[GNP_AVR_TRAP_GPIOR1] |
+                    ((uint32_t)avr->data[GNP_AVR_TRAP_GPIOR2] << 8);
     uint8_t *block = ram(avr, r, call, 8u);
     uint32_t op;
     uint32_t arg;
@@ -213,10 +199,10 @@ static void on_trap(avr_t *avr, avr_io_addr_t addr, uint8_t v, void *param)
     op = get_word(block);
     arg = get_word(&block[4]);
     switch (op) {
-    case SYS_OPEN:
+    case GNP_SYS_OPEN:
         result = sys_open(avr, r, arg);
         break;
-    case SYS_CLOSE: {
+    case GNP_SYS_CLOSE: {
         uint32_t fd = arg_word(avr, r, arg, 0);
         FILE *f = file_of(r, fd);
         result = ((f != NULL) && (fclose(f) == 0)) ? 0u : UINT32_MAX;
@@ -225,25 +211,25 @@ static void on_trap(avr_t *avr, avr_io_addr_t addr, uint8_t v, void *param)
         }
         break;
     }
-    case SYS_WRITE0:
+    case GNP_SYS_WRITE0:
         result = sys_write0(avr, r, arg);
         break;
-    case SYS_WRITE:
+    case GNP_SYS_WRITE:
         result = sys_transfer(avr, r, arg, 1);
         break;
-    case SYS_READ:
+    case GNP_SYS_READ:
         result = sys_transfer(avr, r, arg, 0);
         break;
-    case SYS_FLEN:
+    case GNP_SYS_FLEN:
         result = sys_flen(avr, r, arg);
         break;
-    case SYS_GET_CMDLINE:
+    case GNP_SYS_GET_CMDLINE:
         result = sys_cmdline(avr, r, arg);
         break;
-    case SYS_EXIT_EXTENDED:
+    case GNP_SYS_EXIT_EXTENDED:
         result = sys_exit(avr, r, arg);
         break;
-    case SYS_ELAPSED:
+    case GNP_SYS_ELAPSED:
         result = sys_elapsed(avr, r, arg);
         break;
     default:
@@ -355,7 +341,7 @@ int main(int argc, char **argv)
         return EXIT_RUNNER;
     }
     avr_load_firmware(avr, &fw);
-    avr_register_io_write(avr, TRAP_GPIOR0, on_trap, &r);
+    avr_register_io_write(avr, GNP_AVR_TRAP_GPIOR0, on_trap, &r);
     if (run(avr, &r, max_cycles) == EXIT_CYCLES) {
         fprintf(stderr, "simavr_semihost: %s: no exit after %" PRIu64 " cycles\n", argv[k], max_cycles);
         return EXIT_CYCLES;

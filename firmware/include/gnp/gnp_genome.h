@@ -84,7 +84,13 @@ typedef struct {
  * from program memory (valid until *copy is reused). */
 static inline const gnp_node_t *gnp_genome_node(const gnp_genome_t *g, unsigned i, gnp_node_t *copy)
 {
-    return (const gnp_node_t *)gnp_rom_read(&g->node[i], copy, sizeof *copy);
+#if GNP_ROM_SEPARATE
+    gnp_rom_copy(copy, &g->node[i], sizeof *copy);
+    return copy;
+#else
+    (void)copy;
+    return &g->node[i];
+#endif
 }
 
 /* Why a genome (or a learning setting) was rejected.  ORDER STATUS:

@@ -4,14 +4,13 @@
  *
  * On a von Neumann target (Cortex-M, RISC-V, the host) flash is part of the
  * data address space, so a const object in flash is read with ordinary
- * loads: gnp_rom_read() returns its argument and compiles to nothing.
+ * loads: the readers below are those loads.
  *
  * On a Harvard target (AVR) program memory is a second address space that
  * only LPM reads; ordinary loads at a flash object's address read RAM.  An
- * object placed there with GNP_ROM must be copied into RAM before use:
- * gnp_rom_read() copies the n bytes into the caller's buffer with
+ * object placed there with GNP_ROM must be copied into RAM before use, by
  * gnp_rom_copy(), which the port defines (firmware/port/gnp_rom_avr.c), and
- * returns the buffer.  So on AVR every const gnp_genome_t the core is given
+ * which the readers call.  So on AVR every const gnp_genome_t the core is given
  * is in program memory (the exported genome is defined with GNP_ROM); a
  * genome the core writes (gnp_agent_store_q) is ordinary RAM.
  *
@@ -47,37 +46,38 @@ void gnp_rom_copy(void *dst, const void *src, size_t n);
 #define GNP_ROM
 #endif
 
-/* The n bytes at src, readable with ordinary loads: src itself, or *copy
- * (at least n bytes) filled from program memory. */
-static inline const void *gnp_rom_read(const void *src, void *copy, size_t n)
-{
-#if GNP_ROM_SEPARATE
-    gnp_rom_copy(copy, src, n);
-    return copy;
-#else
-    (void)copy;
-    (void)n;
-    return src;
-#endif
-}
-
-/* Scalars: the value at p, read the same way. */
+/* The value at p.  Where the genome is ordinary data, a plain load. */
 static inline uint8_t gnp_rom_u8(const uint8_t *p)
 {
-    uint8_t copy;
-    return *(const uint8_t *)gnp_rom_read(p, &copy, sizeof copy);
+#if GNP_ROM_SEPARATE
+    uint8_t v;
+    gnp_rom_copy(&v, p, sizeof v);
+    return v;
+#else
+    return *p;
+#endif
 }
 
 static inline uint16_t gnp_rom_u16(const uint16_t *p)
 {
-    uint16_t copy;
-    return *(const uint16_t *)gnp_rom_read(p, &copy, sizeof copy);
+#if GNP_ROM_SEPARATE
+    uint16_t v;
+    gnp_rom_copy(&v, p, sizeof v);
+    return v;
+#else
+    return *p;
+#endif
 }
 
 static inline uint32_t gnp_rom_u32(const uint32_t *p)
 {
-    uint32_t copy;
-    return *(const uint32_t *)gnp_rom_read(p, &copy, sizeof copy);
+#if GNP_ROM_SEPARATE
+    uint32_t v;
+    gnp_rom_copy(&v, p, sizeof v);
+    return v;
+#else
+    return *p;
+#endif
 }
 
 #endif /* GNP_ROM_H */
