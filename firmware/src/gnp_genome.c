@@ -220,7 +220,8 @@ uint32_t gnp_genome_checksum(const gnp_genome_t *g)
 {
     gnp_node_t copy; /* a node read from program memory (gnp_rom.h) */
     uint32_t crc = 0xFFFFFFFFu;
-    unsigned n = (gnp_rom_u16(&g->n_nodes) > GNP_MAX_NODES) ? GNP_MAX_NODES : gnp_rom_u16(&g->n_nodes);
+    uint16_t n_nodes = gnp_rom_u16(&g->n_nodes);
+    unsigned n = (n_nodes > GNP_MAX_NODES) ? (unsigned)GNP_MAX_NODES : (unsigned)n_nodes;
     unsigned i;
     unsigned ip;
     unsigned q;
@@ -229,7 +230,7 @@ uint32_t gnp_genome_checksum(const gnp_genome_t *g)
     crc = crc_u16(crc, gnp_rom_u16(&g->format_version));
     crc = crc_byte(crc, gnp_rom_u8(&g->n_subnodes));
     crc = crc_byte(crc, gnp_rom_u8(&g->n_connections));
-    crc = crc_u16(crc, gnp_rom_u16(&g->n_nodes));
+    crc = crc_u16(crc, n_nodes);
     for (i = 0; i < n; i++) {
         const gnp_node_t *node = gnp_genome_node(g, i, &copy);
         crc = crc_byte(crc, node->kind);
