@@ -73,16 +73,21 @@ def short(title):
     return title.rsplit(":", 1)[-1]
 
 
+def read_lines(path):
+    """The lines of a compiler's report file, or a ReportError naming it."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            return f.read().splitlines()
+    except OSError as e:
+        raise ReportError(f"{path}: {e.strerror}")
+
+
 def load_graph(ci_files):
     frames = {}  # title -> bytes (defined functions only)
     kinds = {}
     edges = {}
     for path in ci_files:
-        try:
-            text = open(path, encoding="utf-8").read()
-        except OSError as e:
-            raise ReportError(f"{path}: {e.strerror}")
-        for line in text.splitlines():
+        for line in read_lines(path):
             m = NODE_RE.match(line)
             if m:
                 title, label = m.group(1), m.group(2)
@@ -110,11 +115,7 @@ def load_graph_objdump(objdump, elf, su_files):
     """The AVR call graph: frames from the .su files, edges from the disassembly."""
     frames = {}
     for path in su_files:
-        try:
-            text = open(path, encoding="utf-8").read()
-        except OSError as e:
-            raise ReportError(f"{path}: {e.strerror}")
-        for line in text.splitlines():
+        for line in read_lines(path):
             m = SU_RE.match(line)
             if not m:
                 raise ReportError(f"{path}: not a -fstack-usage line: {line}")
